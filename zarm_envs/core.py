@@ -1,0 +1,319 @@
+"""The Robot and Task interfaces, and the goal env that combines them (Robot x Task x Scene)."""
+
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+from dataclasses import dataclass
+from typing import Any
+
+import gymnasium as gym
+from gymnasium.utils import EzPickle
+import mujoco
+import numpy as np
+
+from zarm_envs.errors import InvalidActionError, InvalidOptionError, SimulationUnstableError
+from zarm_envs.rendering import SceneRenderer
+from zarm_envs.rotations import euler_xyz_from_matrix
+from zarm_envs.scene import TabletopScene
+
+ACTION_SCALE = 0.05
+"""Metres of commanded gripper displacement per unit of action (the anchor's value)."""
+
+_STATE_SPEC = mujoco.mjtState.mjSTATE_INTEGRATION
+
+
+@dataclass(frozen=True)
+class GripperSensors:
+    """Names of the sensors through which a robot reports its gripper (see assets/*/ *.xml)."""
+
+    grip_pos: str
+    grip_linvel: str
+    finger_pos: tuple[str, str]
+    finger_vel: tuple[str, str]
+
+
+@dataclass(frozen=True)
+class ObjectSensors:
+    """Names of the sensors and site through which a task reports its object."""
+
+    pos: str
+    linvel: str
+    angvel: str
+    site: str
+
+
+class Robot(ABC):
+    """A robot that moves its gripper by Cartesian displacements and opens or closes it."""
+
+    sensors: GripperSensors
+    workspace_low: np.ndarray
+    workspace_high: np.ndarray
+    """The box [m, world] the gripper target is clipped to; reset goals must lie inside it."""
+
+    @abstractmethod
+    def attach(self, scene: TabletopScene, block_gripper: bool) -> None:
+        """Add the robot's MJCF to the scene; a blocked gripper stays shut whatever the action."""
+
+    @abstractmethod
+    def bind(self, model: mujoco.MjModel, data: mujoco.MjData) -> None:
+        """Resolve names to ids in the compiled model."""
+
+    @abstractmethod
+    def go_to_start(self, model: mujoco.MjModel, data: mujoco.MjData) -> None:
+        """Drive the robot to its start pose by simulating; the env stores the settled state."""
+
+    def reset(self, model: mujoco.MjModel, data: mujoco.MjData) -> None:  # noqa: B027
+        """Called after the settled start state has been restored."""
+
+    @abstractmethod
+    def apply_action(self, data: mujoco.MjData, displacement: np.ndarray, gripper: float) -> None:
+        """Command a gripper displacement [m, world] and a gripper command in [-1 close, 1 open]."""
+
+    def info(self, data: mujoco.MjData) -> dict[str, Any]:
+        """Robot-specific entries of the step's `info` (none by default)."""
+        return {}
+
+
+class Task(ABC):
+    """A goal task: its scene objects, start and goal sampling, achieved goal, reward and success."""
+
+    has_object: bool
+    uses_gripper: bool
+    reward_type: str
+    distance_threshold: float = 0.05
+    object_sensors: ObjectSensors | None = None
+
+    def __init__(self, reward_type: str = "sparse", distance_threshold: float = 0.05) -> None:
+        if reward_type not in ("sparse", "dense"):
+            raise ValueError(f"reward_type must be 'sparse' or 'dense', got {reward_type!r}")
+        self.reward_type = reward_type
+        self.distance_threshold = distance_threshold
+
+    @abstractmethod
+    def attach(self, scene: TabletopScene) -> None:
+        """Add the task's objects and its goal marker to the scene."""
+
+    def bind(self, model: mujoco.MjModel, data: mujoco.MjData) -> None:  # noqa: B027
+        """Resolve names to ids in the compiled model."""
+
+    def after_settle(self, model: mujoco.MjModel, data: mujoco.MjData) -> None:  # noqa: B027
+        """Record what the settled start state defines (e.g. the object's resting height)."""
+
+    @abstractmethod
+    def reset(
+        self,
+        model: mujoco.MjModel,
+        data: mujoco.MjData,
+        np_random: np.random.Generator,
+        start_grip_pos: np.ndarray,
+        workspace: tuple[np.ndarray, np.ndarray],
+        options: dict[str, Any],
+    ) -> np.ndarray:
+        """Place the objects and return the goal; `options` overrides the sampled values."""
+
+    @property
+    def option_keys(self) -> frozenset[str]:
+        """The `reset(options=...)` keys this task accepts."""
+        return frozenset({"goal"})
+
+    def compute_reward(self, achieved_goal: np.ndarray, desired_goal: np.ndarray, info: Any = None) -> np.ndarray:
+        """Reward over any leading batch shape: sparse -(d > threshold) as float32, or dense -d."""
+        d = np.linalg.norm(np.asarray(achieved_goal) - np.asarray(desired_goal), axis=-1)
+        if self.reward_type == "sparse":
+            return -(d > self.distance_threshold).astype(np.float32)
+        return -d
+
+    def is_success(self, achieved_goal: np.ndarray, desired_goal: np.ndarray) -> np.ndarray:
+        """1.0 where the goal is reached (d < threshold), as float32, over any batch shape."""
+        d = np.linalg.norm(np.asarray(achieved_goal) - np.asarray(desired_goal), axis=-1)
+        return (d < self.distance_threshold).astype(np.float32)
+
+
+class RobotTaskEnv(gym.Env, EzPickle):
+    """A Gymnasium-Robotics goal env made of a Robot, a Task and a TabletopScene.
+
+    Observation (`observation` key) follows the Fetch layout; see the README for each slice.
+    Positions and velocities are read from sensors computed at the start of the last physics
+    substep (as the anchor's PickAndPlace does); velocities are multiplied by the control step dt.
+    """
+
+    metadata = {"render_modes": ["human", "rgb_array", "depth_array"], "render_fps": 25}
+
+    def __init__(
+        self,
+        robot: Robot,
+        task: Task,
+        scene: TabletopScene,
+        n_substeps: int = 20,
+        render_mode: str | None = None,
+        width: int = 480,
+        height: int = 480,
+        camera_name: str | None = None,
+        camera_id: int | None = None,
+    ) -> None:
+        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
+            raise ValueError(f"render_mode must be one of {self.metadata['render_modes']}, got {render_mode!r}")
+        self.robot, self.task, self.scene = robot, task, scene
+        self.n_substeps = n_substeps
+        self.render_mode = render_mode
+
+        robot.attach(scene, block_gripper=not task.uses_gripper)
+        task.attach(scene)
+        scene.add_default_cameras()
+        self.model = scene.compile()
+        self.data = mujoco.MjData(self.model)
+        self.dt = self.model.opt.timestep * n_substeps
+        robot.bind(self.model, self.data)
+        task.bind(self.model, self.data)
+
+        robot.go_to_start(self.model, self.data)
+        mujoco.mj_forward(self.model, self.data)
+        task.after_settle(self.model, self.data)
+        self._check_warnings("while settling the start state")
+        self._start_state = np.empty(mujoco.mj_stateSize(self.model, _STATE_SPEC))
+        mujoco.mj_getState(self.model, self.data, self._start_state, _STATE_SPEC)
+        self._build_observation_index()
+        self.initial_gripper_xpos = self.data.sensordata[self._grip_adr : self._grip_adr + 3].copy()
+        self.goal = np.zeros(3)
+
+        n_obs = 25 if task.has_object else 10
+        self.action_space = gym.spaces.Box(-1.0, 1.0, shape=(4,), dtype=np.float32)
+        self.observation_space = gym.spaces.Dict(
+            {
+                "observation": gym.spaces.Box(-np.inf, np.inf, shape=(n_obs,), dtype=np.float64),
+                "achieved_goal": gym.spaces.Box(-np.inf, np.inf, shape=(3,), dtype=np.float64),
+                "desired_goal": gym.spaces.Box(-np.inf, np.inf, shape=(3,), dtype=np.float64),
+            }
+        )
+        self._renderer = SceneRenderer(self.model, self.data, render_mode, width, height, camera_name, camera_id)
+
+    # ----------------------------------------------------------------- Gymnasium API
+    def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
+        super().reset(seed=seed)
+        options = dict(options or {})
+        unknown = set(options) - self.task.option_keys
+        if unknown:
+            raise InvalidOptionError(
+                f"unknown reset option(s) {sorted(unknown)}; this task accepts {sorted(self.task.option_keys)}"
+            )
+        mujoco.mj_resetData(self.model, self.data)
+        mujoco.mj_setState(self.model, self.data, self._start_state, _STATE_SPEC)
+        self.robot.reset(self.model, self.data)
+        workspace = (self.robot.workspace_low, self.robot.workspace_high)
+        goal = self.task.reset(self.model, self.data, self.np_random, self.initial_gripper_xpos, workspace, options)
+        self.goal = np.asarray(goal, dtype=np.float64).copy()
+        mujoco.mj_forward(self.model, self.data)
+        if self.render_mode == "human":
+            self.render()
+        return self._observation(), {}
+
+    def step(self, action):
+        a = np.asarray(action, dtype=np.float64)
+        if a.shape != (4,):
+            raise InvalidActionError(f"action must have shape (4,), got shape {a.shape}: {a!r}")
+        if not np.isfinite(a).all():
+            raise InvalidActionError(f"action must be finite, got {a!r}")
+        a = a.clip(-1.0, 1.0)
+        self.robot.apply_action(self.data, a[:3] * ACTION_SCALE, a[3])
+        self._physics_step()
+        obs = self._observation()
+        info = {"is_success": self.task.is_success(obs["achieved_goal"], self.goal)}
+        info.update(self.robot.info(self.data))
+        reward = self.task.compute_reward(obs["achieved_goal"], self.goal, info)
+        if self.render_mode == "human":
+            self.render()
+        return obs, reward, False, False, info
+
+    def render(self):
+        return self._renderer.render()
+
+    def close(self) -> None:
+        self._renderer.close()
+
+    # ----------------------------------------------------------------- goal-env API
+    def compute_reward(self, achieved_goal, desired_goal, info=None):
+        """Batched reward (Gymnasium-Robotics convention; `info` is ignored)."""
+        return self.task.compute_reward(achieved_goal, desired_goal, info)
+
+    def compute_terminated(self, achieved_goal, desired_goal, info=None) -> bool:
+        """Never terminates, as the anchor (episodes end by the 50-step time limit)."""
+        return False
+
+    def compute_truncated(self, achieved_goal, desired_goal, info=None) -> bool:
+        """Truncation is left to the TimeLimit wrapper."""
+        return False
+
+    # ----------------------------------------------------------------- internals
+    def _physics_step(self) -> None:
+        mujoco.mj_step(self.model, self.data, nstep=self.n_substeps)
+        if self.data.warning.number.any():
+            self._check_warnings("during a step")
+
+    def _check_warnings(self, when: str) -> None:
+        counts = self.data.warning.number
+        if counts.any():
+            names = [mujoco.mjtWarning(i).name for i in np.flatnonzero(counts)]
+            raise SimulationUnstableError(
+                f"MuJoCo warned {names} {when} at t = {self.data.time:.3f} s; the simulation is not trustworthy "
+                "(call reset())"
+            )
+
+    def _build_observation_index(self) -> None:
+        m, s = self.model, self.robot.sensors
+
+        def adr(name: str, n: int) -> list[int]:
+            sensor = m.sensor(name)
+            if sensor.dim[0] != n:
+                raise ValueError(f"sensor {name!r} has dimension {sensor.dim[0]}, expected {n}")
+            return list(range(sensor.adr[0], sensor.adr[0] + n))
+
+        grip, grip_vel = adr(s.grip_pos, 3), adr(s.grip_linvel, 3)
+        fingers = adr(s.finger_pos[0], 1) + adr(s.finger_pos[1], 1)
+        finger_vel = adr(s.finger_vel[0], 1) + adr(s.finger_vel[1], 1)
+        self._grip_adr = grip[0]
+        if self.task.has_object:
+            o = self.task.object_sensors
+            obj = adr(o.pos, 3)
+            # 0:3 grip, 3:6 object, 6:9 object - grip, 9:11 fingers, 11:14 euler (filled separately),
+            # 14:17 object vel - grip vel, 17:20 object angular vel, 20:23 grip vel, 23:25 finger vel.
+            index = grip + obj + obj + fingers + obj + adr(o.linvel, 3) + adr(o.angvel, 3) + grip_vel + finger_vel
+            self._object_site = m.site(o.site).id
+            self._vel_start, self._goal_slice = 14, slice(3, 6)
+        else:
+            index = grip + fingers + grip_vel + finger_vel
+            self._vel_start, self._goal_slice = 5, slice(0, 3)
+        self._obs_index = np.array(index, dtype=np.intp)
+
+    def _observation(self) -> dict[str, np.ndarray]:
+        obs = self.data.sensordata.take(self._obs_index)
+        if self.task.has_object:
+            obs[6:9] -= obs[0:3]
+            obs[14:17] -= obs[20:23]
+            obs[11:14] = euler_xyz_from_matrix(self.data.site_xmat[self._object_site].tolist())
+        obs[self._vel_start :] *= self.dt
+        return {
+            "observation": obs,
+            "achieved_goal": obs[self._goal_slice].copy(),
+            "desired_goal": self.goal.copy(),
+        }
+
+    # ----------------------------------------------------------------- pickling
+    # A pickled env is rebuilt from its constructor arguments (concrete envs call EzPickle.__init__),
+    # then its simulation state, goal and random generator are restored: the copy continues exactly.
+    def __getstate__(self) -> dict[str, Any]:
+        state = EzPickle.__getstate__(self)
+        sim = np.empty(mujoco.mj_stateSize(self.model, _STATE_SPEC))
+        mujoco.mj_getState(self.model, self.data, sim, _STATE_SPEC)
+        rng = self._np_random.bit_generator.state if self._np_random is not None else None
+        state.update(sim_state=sim, goal=self.goal.copy(), rng_state=rng, site_pos=self.model.site_pos.copy())
+        return state
+
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        EzPickle.__setstate__(self, state)
+        mujoco.mj_setState(self.model, self.data, state["sim_state"], _STATE_SPEC)
+        self.model.site_pos[:] = state["site_pos"]
+        mujoco.mj_forward(self.model, self.data)
+        self.goal = state["goal"]
+        if state["rng_state"] is not None:
+            self._np_random = np.random.Generator(np.random.PCG64())
+            self._np_random.bit_generator.state = state["rng_state"]

@@ -1,0 +1,1 @@
+"""Concrete envs: wiring of one robot, the tasks and a scene. No logic lives here."""

@@ -1,0 +1,10 @@
+"""Push: slide the cube to a goal on the table with the gripper held shut."""
+
+from zarm_envs.tasks.cube_task import CubeTask
+
+
+class PushTask(CubeTask):
+    """Goal on the table at the cube's resting height; achieved goal = cube position; gripper blocked."""
+
+    uses_gripper = False
+    air_probability = 0.0
