@@ -1,0 +1,81 @@
+"""Hand-written controllers for Reach, Push and PickAndPlace that act on the observation alone.
+
+They need only numpy and read the Fetch observation layout, so the same code drives our envs, the
+Z-Arm twin and the anchor (gymnasium-robotics Fetch v4) in the equivalence benchmark.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+_GAIN = 1.0 / 0.03
+"""Action per metre of position error: full speed beyond about 3 cm (one step at |a| = 1)."""
+_CUBE_HALF = 0.025
+_CLEARANCE = 0.06
+
+
+def _move(grip: np.ndarray, target: np.ndarray, gripper: float) -> np.ndarray:
+    action = np.empty(4, dtype=np.float32)
+    action[:3] = np.clip((target - grip) * _GAIN, -1.0, 1.0)
+    action[3] = gripper
+    return action
+
+
+def reach_action(obs: dict[str, np.ndarray]) -> np.ndarray:
+    """Move the grip straight to the goal."""
+    return _move(obs["observation"][0:3], obs["desired_goal"], 0.0)
+
+
+def push_action(obs: dict[str, np.ndarray]) -> np.ndarray:
+    """Go behind the cube (seen from the goal), come down, and push it along the line to the goal."""
+    o = obs["observation"]
+    grip, cube, goal = o[0:3], o[3:6], obs["desired_goal"]
+    to_goal = goal[:2] - cube[:2]
+    distance = np.linalg.norm(to_goal)
+    if distance < 0.015:
+        return _move(grip, grip, 0.0)
+    u = to_goal / distance
+    rel = grip[:2] - cube[:2]
+    along = rel @ u
+    lateral = rel - along * u
+    low_z, high_z = cube[2] - 0.005, cube[2] + _CLEARANCE
+    behind = cube[:2] - u * (_CUBE_HALF + 0.035)
+    aligned = along < -0.03 and np.linalg.norm(lateral) < 0.012
+    if aligned and grip[2] < cube[2] + 0.02:
+        # Push along the line through the cube centre, slowing down as the cube nears the goal.
+        step = float(np.clip(0.4 * distance, 0.004, 0.02))
+        target_xy = grip[:2] + u * step - lateral
+        return _move(grip, np.array([*target_xy, low_z]), 0.0)
+    if np.linalg.norm(grip[:2] - behind) < 0.015:
+        return _move(grip, np.array([*behind, low_z]), 0.0)  # come down behind the cube
+    if grip[2] < cube[2] + 0.04 and np.linalg.norm(rel) < 0.09:
+        return _move(grip, np.array([*grip[:2], high_z]), 0.0)  # lift clear of the cube first
+    return _move(grip, np.array([*behind, high_z]), 0.0)
+
+
+def pick_and_place_action(obs: dict[str, np.ndarray]) -> np.ndarray:
+    """Open above the cube, descend, close, then carry the cube to the goal."""
+    o = obs["observation"]
+    grip, cube, fingers, goal = o[0:3], o[3:6], o[9:11], obs["desired_goal"]
+    rel = cube - grip
+    width = fingers.sum()
+    near = np.linalg.norm(rel) < 0.012
+    if near and width < 2 * _CUBE_HALF:
+        return _move(grip, goal, -1.0)  # holding: carry to the goal
+    if near:
+        return _move(grip, grip, -1.0)  # close on the cube
+    if np.linalg.norm(rel[:2]) > 0.01:
+        return _move(grip, np.array([*cube[:2], cube[2] + _CLEARANCE]), 1.0)
+    return _move(grip, cube, 1.0)  # descend with the fingers open
+
+
+POLICIES = {"reach": reach_action, "push": push_action, "pick_and_place": pick_and_place_action}
+"""Scripted policy per task name."""
+
+
+def policy_for(env_id: str):
+    """The scripted policy that matches an env id (Reach, Push or PickAndPlace in its name)."""
+    for key, name in (("PickAndPlace", "pick_and_place"), ("Push", "push"), ("Reach", "reach")):
+        if key in env_id:
+            return POLICIES[name]
+    raise ValueError(f"no scripted policy for env id {env_id!r}; ids must name Reach, Push or PickAndPlace")
