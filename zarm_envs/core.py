@@ -21,6 +21,12 @@ ACTION_SCALE = 0.05
 
 _STATE_SPEC = mujoco.mjtState.mjSTATE_INTEGRATION
 
+OBSERVATION_BOUND = 100.0
+"""Finite bound of every observation entry (the anchor uses inf, which Gymnasium's checker flags).
+
+Entries are positions [m], angles [rad] or per-step displacements; none leaves +-100 in a sane simulation.
+"""
+
 
 @dataclass(frozen=True)
 class GripperSensors:
@@ -176,13 +182,13 @@ class RobotTaskEnv(gym.Env, EzPickle):
         self.initial_gripper_xpos = self.data.sensordata[self._grip_adr : self._grip_adr + 3].copy()
         self.goal = np.zeros(3)
 
-        n_obs = 25 if task.has_object else 10
+        n_obs, bound = (25 if task.has_object else 10), OBSERVATION_BOUND
         self.action_space = gym.spaces.Box(-1.0, 1.0, shape=(4,), dtype=np.float32)
         self.observation_space = gym.spaces.Dict(
             {
-                "observation": gym.spaces.Box(-np.inf, np.inf, shape=(n_obs,), dtype=np.float64),
-                "achieved_goal": gym.spaces.Box(-np.inf, np.inf, shape=(3,), dtype=np.float64),
-                "desired_goal": gym.spaces.Box(-np.inf, np.inf, shape=(3,), dtype=np.float64),
+                "observation": gym.spaces.Box(-bound, bound, shape=(n_obs,), dtype=np.float64),
+                "achieved_goal": gym.spaces.Box(-bound, bound, shape=(3,), dtype=np.float64),
+                "desired_goal": gym.spaces.Box(-bound, bound, shape=(3,), dtype=np.float64),
             }
         )
         self._renderer = SceneRenderer(self.model, self.data, render_mode, width, height, camera_name, camera_id)
@@ -299,20 +305,18 @@ class RobotTaskEnv(gym.Env, EzPickle):
 
     # ----------------------------------------------------------------- pickling
     # A pickled env is rebuilt from its constructor arguments (concrete envs call EzPickle.__init__),
-    # then its simulation state, goal and random generator are restored: the copy continues exactly.
+    # then its whole MjData (derived quantities included), goal marker, goal and random generator are
+    # restored, so the copy continues exactly as the original would.
     def __getstate__(self) -> dict[str, Any]:
         state = EzPickle.__getstate__(self)
-        sim = np.empty(mujoco.mj_stateSize(self.model, _STATE_SPEC))
-        mujoco.mj_getState(self.model, self.data, sim, _STATE_SPEC)
         rng = self._np_random.bit_generator.state if self._np_random is not None else None
-        state.update(sim_state=sim, goal=self.goal.copy(), rng_state=rng, site_pos=self.model.site_pos.copy())
+        state.update(data=self.data, goal=self.goal.copy(), rng_state=rng, site_pos=self.model.site_pos.copy())
         return state
 
     def __setstate__(self, state: dict[str, Any]) -> None:
         EzPickle.__setstate__(self, state)
-        mujoco.mj_setState(self.model, self.data, state["sim_state"], _STATE_SPEC)
+        mujoco.mj_copyData(self.data, self.model, state["data"])
         self.model.site_pos[:] = state["site_pos"]
-        mujoco.mj_forward(self.model, self.data)
         self.goal = state["goal"]
         if state["rng_state"] is not None:
             self._np_random = np.random.Generator(np.random.PCG64())

@@ -1,0 +1,48 @@
+"""Speed against the anchor: steps/s of our Fetch-equivalent envs and of Fetch v4, in one run.
+
+    python benchmarks/speed.py [--steps 5000] [--repeats 3]
+
+Each side runs in its own process, one after the other on the same machine: gym.make wrappers,
+seeded random actions, resets included, median of the repeats. Prints the ratio and the share of
+our step time spent inside mj_step (the rest is Python overhead).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+from anchor_env import anchor_python
+
+HERE = Path(__file__).resolve().parent
+
+
+def run_side(python: str, side: str, steps: int, repeats: int) -> dict:
+    out = subprocess.run(
+        [python, str(HERE / "_speed.py"), "--side", side, "--steps", str(steps), "--repeats", str(repeats)],
+        check=True, capture_output=True, text=True,
+    ).stdout
+    return json.loads(next(line for line in out.splitlines() if line.startswith("RESULT "))[7:])
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--steps", type=int, default=5000)
+    parser.add_argument("--repeats", type=int, default=3)
+    args = parser.parse_args()
+    anchor = run_side(anchor_python(), "anchor", args.steps, args.repeats)
+    ours = run_side(sys.executable, "ours", args.steps, args.repeats)
+    print(f"{args.repeats} x {args.steps} random steps per env, resets included, median\n")
+    print("| task | anchor Fetch v4 (mujoco 3.11) steps/s | ours steps/s | ratio | our time in mj_step |")
+    print("|---|---|---|---|---|")
+    for task, a in anchor.items():
+        b = ours[task]
+        print(f"| {task} | {a['steps_per_s']:.0f} | {b['steps_per_s']:.0f} | {b['steps_per_s'] / a['steps_per_s']:.2f}x "
+              f"| {100 * b['physics_share']:.0f} % |")
+
+
+if __name__ == "__main__":
+    main()

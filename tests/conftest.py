@@ -1,0 +1,26 @@
+import os
+
+os.environ.setdefault("MUJOCO_GL", "egl")
+
+import gymnasium as gym  # noqa: E402
+import numpy as np  # noqa: E402
+import pytest  # noqa: E402
+
+import zarm_envs  # noqa: E402
+
+FETCH_IDS = [i for i in zarm_envs.ENV_IDS if "/Fetch" in i]
+OBJECT_IDS = [i for i in zarm_envs.ENV_IDS if "Reach" not in i]
+
+
+@pytest.fixture(params=zarm_envs.ENV_IDS)
+def env_id(request) -> str:
+    return request.param
+
+
+def fixed_actions(n: int = 50, seed: int = 0) -> np.ndarray:
+    """A seeded sequence of in-range actions."""
+    return np.random.default_rng(seed).uniform(-1, 1, size=(n, 4)).astype(np.float32)
+
+
+def make(env_id: str, **kwargs):
+    return gym.make(env_id, **kwargs)
