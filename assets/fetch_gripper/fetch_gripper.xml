@@ -4,7 +4,9 @@
      along -z and slide along +-y. Numbers follow the facts of Fetch v4 (shared/reference/fetch-v4.md):
      finger boxes 77 x 14 x 27 mm, slide range 0..0.05 m, finger joints with armature 100 and
      damping 1000, position actuators kp 30000 over ctrlrange 0..0.2, finger friction (1, 0.05, 0.01)
-     and condim 4, and the grip site 20 mm below the finger centres.
+     and condim 4, and the grip site 20 mm below the finger centres. The hand's rotational inertia
+     (0.2 kg m^2) is what the anchor's hand carries (its finger bodies have 0.1 each); the mocap weld
+     is soft in proportion to inertia, so a lighter hand tilts by 10 deg when it pushes the cube.
 
      The free joint, the mocap body and the mocap weld are added by
      zarm_envs.robots.fetch_gripper.FetchGripper when it attaches this model to a scene. -->
@@ -29,7 +31,7 @@
 
   <worldbody>
     <body name="hand" childclass="fetch_gripper">
-      <inertial pos="0 0 0.05" mass="1.5175" diaginertia="0.0024 0.0019 0.0013"/>
+      <inertial pos="0 0 0.05" mass="1.5175" diaginertia="0.2 0.2 0.2"/>
       <geom name="palm" type="box" pos="0 0 0.0585" size="0.03 0.055 0.02"/>
       <geom name="wrist" class="visual" type="cylinder" pos="0 0 0.1" size="0.035 0.022"
             rgba="0.09 0.5 0.77 1"/>
