@@ -310,13 +310,13 @@ class RobotTaskEnv(gym.Env, EzPickle):
     def __getstate__(self) -> dict[str, Any]:
         state = EzPickle.__getstate__(self)
         rng = self._np_random.bit_generator.state if self._np_random is not None else None
-        state.update(data=self.data, goal=self.goal.copy(), rng_state=rng, site_pos=self.model.site_pos.copy())
+        state.update(data=self.data, goal=self.goal.copy(), rng_state=rng, body_pos=self.model.body_pos.copy())
         return state
 
     def __setstate__(self, state: dict[str, Any]) -> None:
         EzPickle.__setstate__(self, state)
         mujoco.mj_copyData(self.data, self.model, state["data"])
-        self.model.site_pos[:] = state["site_pos"]
+        self.model.body_pos[:] = state["body_pos"]
         self.goal = state["goal"]
         if state["rng_state"] is not None:
             self._np_random = np.random.Generator(np.random.PCG64())

@@ -98,7 +98,7 @@ class TabletopScene:
         lookat = top + [0.0, 0.0, 0.15]
         self.add_camera("overview", orbit_position(lookat, 2.5, 132.0, -14.0), lookat)
         self.add_camera("front", lookat + [1.4, 0.0, 0.5], lookat)
-        self.add_camera("side", lookat + [0.0, -1.4, 0.4], lookat)
+        self.add_camera("side", lookat + [0.0, -0.9, 0.3], lookat)
         self.add_camera("top", top + [0.0, 0.0, 1.6], top)
 
     def compile(self) -> mujoco.MjModel:

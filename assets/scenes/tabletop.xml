@@ -14,6 +14,7 @@
   </visual>
 
   <asset>
+    <texture name="sky" type="skybox" builtin="gradient" rgb1="0.55 0.65 0.78" rgb2="0.08 0.09 0.12" width="256" height="256"/>
     <texture name="grid" type="2d" builtin="checker" rgb1="0.32 0.34 0.38" rgb2="0.26 0.28 0.31"
              width="256" height="256" mark="edge" markrgb="0.2 0.2 0.22"/>
     <material name="floor" texture="grid" texrepeat="8 8" reflectance="0.05"/>

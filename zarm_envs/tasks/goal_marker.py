@@ -1,4 +1,7 @@
-"""The goal marker: a red sphere site in the world, moved to the goal at every reset (render only)."""
+"""The goal marker: a red sphere on a static body, moved to the goal at every reset (render only).
+
+A static body, not a world site: MuJoCo computes world-body site positions only at compile time.
+"""
 
 from __future__ import annotations
 
@@ -12,12 +15,13 @@ GOAL_SITE = "goal"
 
 def add_goal_marker(scene: TabletopScene) -> None:
     """Add the goal marker site to the scene's world body."""
-    scene.root.worldbody.add("site", name=GOAL_SITE, type="sphere", size=[0.02], rgba=[1, 0, 0, 1], group=0)
+    body = scene.root.worldbody.add("body", name=GOAL_SITE)
+    body.add("site", name=GOAL_SITE, type="sphere", size=[0.02], rgba=[1, 0, 0, 1], group=0)
 
 
 def move_goal_marker(model: mujoco.MjModel, goal: np.ndarray) -> None:
     """Place the goal marker at `goal` [m, world]."""
-    model.site_pos[model.site(GOAL_SITE).id] = goal
+    model.body_pos[model.body(GOAL_SITE).id] = goal
 
 
 def check_point(name: str, value, low: np.ndarray, high: np.ndarray, what: str) -> np.ndarray:
