@@ -5,6 +5,7 @@ Shared by the equivalence and speed benchmarks: `anchor_python()` creates it on 
 
 from __future__ import annotations
 
+import json
 import subprocess
 import sys
 from pathlib import Path
@@ -41,3 +42,10 @@ def make(side: str, task: str):
     import zarm_envs  # noqa: F401
 
     return gym.make(OUR_IDS[task])
+
+
+def run_side(script: str, python: str, side: str, *args: str) -> dict:
+    """Run a benchmark script of this folder in one side's interpreter; return its `RESULT {json}` line."""
+    command = [python, str(Path(__file__).resolve().parent / script), "--side", side, *args]
+    out = subprocess.run(command, check=True, capture_output=True, text=True).stdout
+    return json.loads(next(line for line in out.splitlines() if line.startswith("RESULT "))[len("RESULT ") :])

@@ -9,31 +9,17 @@ Fails (exit 1) if scripted success rates differ by more than 10 points on any ta
 from __future__ import annotations
 
 import argparse
-import json
-import subprocess
 import sys
-from pathlib import Path
 
-from anchor_env import anchor_python
-
-HERE = Path(__file__).resolve().parent
-
-
-def run_side(python: str, side: str, episodes: int, resets: int) -> dict:
-    out = subprocess.run(
-        [python, str(HERE / "_rollouts.py"), "--side", side, "--episodes", str(episodes), "--resets", str(resets)],
-        check=True, capture_output=True, text=True,
-    ).stdout
-    return json.loads(next(line for line in out.splitlines() if line.startswith("RESULT "))[7:])
-
+from anchor_env import anchor_python, run_side
 
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--episodes", type=int, default=100)
     parser.add_argument("--resets", type=int, default=1000)
     args = parser.parse_args()
-    anchor = run_side(anchor_python(), "anchor", args.episodes, args.resets)
-    ours = run_side(sys.executable, "ours", args.episodes, args.resets)
+    anchor = run_side("_rollouts.py", anchor_python(), "anchor", "--episodes", str(args.episodes), "--resets", str(args.resets))
+    ours = run_side("_rollouts.py", sys.executable, "ours", "--episodes", str(args.episodes), "--resets", str(args.resets))
     ok = True
     print(f"seeds 0..{args.episodes - 1} for scripted episodes, 0..{args.resets - 1} for resets\n")
     print(f"| task | quantity | anchor (Fetch v4) | ours | difference |\n|---|---|---|---|---|")

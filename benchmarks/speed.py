@@ -10,31 +10,17 @@ our step time spent inside mj_step (the rest is Python overhead).
 from __future__ import annotations
 
 import argparse
-import json
-import subprocess
 import sys
-from pathlib import Path
 
-from anchor_env import anchor_python
-
-HERE = Path(__file__).resolve().parent
-
-
-def run_side(python: str, side: str, steps: int, repeats: int) -> dict:
-    out = subprocess.run(
-        [python, str(HERE / "_speed.py"), "--side", side, "--steps", str(steps), "--repeats", str(repeats)],
-        check=True, capture_output=True, text=True,
-    ).stdout
-    return json.loads(next(line for line in out.splitlines() if line.startswith("RESULT "))[7:])
-
+from anchor_env import anchor_python, run_side
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--steps", type=int, default=5000)
     parser.add_argument("--repeats", type=int, default=3)
     args = parser.parse_args()
-    anchor = run_side(anchor_python(), "anchor", args.steps, args.repeats)
-    ours = run_side(sys.executable, "ours", args.steps, args.repeats)
+    anchor = run_side("_speed.py", anchor_python(), "anchor", "--steps", str(args.steps), "--repeats", str(args.repeats))
+    ours = run_side("_speed.py", sys.executable, "ours", "--steps", str(args.steps), "--repeats", str(args.repeats))
     print(f"{args.repeats} x {args.steps} random steps per env, resets included, median\n")
     print("| task | anchor Fetch v4 (mujoco 3.11) steps/s | ours steps/s | ratio | our time in mj_step |")
     print("|---|---|---|---|---|")

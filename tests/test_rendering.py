@@ -46,3 +46,13 @@ def test_goal_marker_moves_with_the_goal(rgb_env):
     inner = rgb_env.unwrapped
     obs, _ = rgb_env.reset(seed=3)
     np.testing.assert_allclose(inner.data.site("goal").xpos, obs["desired_goal"], atol=1e-12)
+
+
+def test_human_mode_without_a_display_says_so(monkeypatch):
+    from zarm_envs.errors import RenderError
+
+    monkeypatch.delenv("DISPLAY", raising=False)
+    monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
+    env = make("zarm_envs/FetchReach-v0", render_mode="human")
+    with pytest.raises(RenderError, match="needs a display"):
+        env.reset(seed=0)
