@@ -11,9 +11,9 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from anchor_env import make  # noqa: E402
+from anchor_env import make
 
-from zarm_envs.scripted import POLICIES  # noqa: E402
+from zarm_envs.scripted import POLICIES
 
 
 def scripted_success(side: str, task: str, seeds: int) -> float:

@@ -16,7 +16,7 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from anchor_env import make  # noqa: E402
+from anchor_env import make
 
 
 def measure(side: str, task: str, steps: int, repeats: int) -> dict:

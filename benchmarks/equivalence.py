@@ -13,6 +13,7 @@ import sys
 
 from anchor_env import anchor_python, run_side
 
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--episodes", type=int, default=100)
@@ -22,7 +23,7 @@ def main() -> int:
     ours = run_side("_rollouts.py", sys.executable, "ours", "--episodes", str(args.episodes), "--resets", str(args.resets))
     ok = True
     print(f"seeds 0..{args.episodes - 1} for scripted episodes, 0..{args.resets - 1} for resets\n")
-    print(f"| task | quantity | anchor (Fetch v4) | ours | difference |\n|---|---|---|---|---|")
+    print("| task | quantity | anchor (Fetch v4) | ours | difference |\n|---|---|---|---|---|")
     for task, values in anchor.items():
         for key, a in values.items():
             b = ours[task][key]

@@ -14,6 +14,7 @@ import sys
 
 from anchor_env import anchor_python, run_side
 
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--steps", type=int, default=5000)

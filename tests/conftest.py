@@ -2,11 +2,11 @@ import os
 
 os.environ.setdefault("MUJOCO_GL", "egl")
 
-import gymnasium as gym  # noqa: E402
-import numpy as np  # noqa: E402
-import pytest  # noqa: E402
+import gymnasium as gym
+import numpy as np
+import pytest
 
-import zarm_envs  # noqa: E402
+import zarm_envs
 
 FETCH_IDS = [i for i in zarm_envs.ENV_IDS if "/Fetch" in i]
 OBJECT_IDS = [i for i in zarm_envs.ENV_IDS if "Reach" not in i]

@@ -7,9 +7,9 @@ from dataclasses import dataclass
 from typing import Any
 
 import gymnasium as gym
-from gymnasium.utils import EzPickle
 import mujoco
 import numpy as np
+from gymnasium.utils import EzPickle
 
 from zarm_envs.errors import InvalidActionError, InvalidOptionError, SimulationUnstableError
 from zarm_envs.rendering import SceneRenderer
@@ -68,7 +68,7 @@ class Robot(ABC):
     def go_to_start(self, model: mujoco.MjModel, data: mujoco.MjData) -> None:
         """Drive the robot to its start pose by simulating; the env stores the settled state."""
 
-    def reset(self, model: mujoco.MjModel, data: mujoco.MjData) -> None:  # noqa: B027
+    def reset(self, model: mujoco.MjModel, data: mujoco.MjData) -> None:
         """Called after the settled start state has been restored."""
 
     @abstractmethod
@@ -99,10 +99,10 @@ class Task(ABC):
     def attach(self, scene: TabletopScene) -> None:
         """Add the task's objects and its goal marker to the scene."""
 
-    def bind(self, model: mujoco.MjModel, data: mujoco.MjData) -> None:  # noqa: B027
+    def bind(self, model: mujoco.MjModel, data: mujoco.MjData) -> None:
         """Resolve names to ids in the compiled model."""
 
-    def after_settle(self, model: mujoco.MjModel, data: mujoco.MjData) -> None:  # noqa: B027
+    def after_settle(self, model: mujoco.MjModel, data: mujoco.MjData) -> None:
         """Record what the settled start state defines (e.g. the object's resting height)."""
 
     @abstractmethod

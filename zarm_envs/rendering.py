@@ -73,7 +73,6 @@ class SceneRenderer:
                 self._viewer.cam.type = mujoco.mjtCamera.mjCAMERA_FIXED
                 self._viewer.cam.fixedcamid = self.camera_id
         self._viewer.sync()
-        return None
 
     def close(self) -> None:
         """Free the GL context and close the viewer window."""

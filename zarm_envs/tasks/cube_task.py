@@ -11,7 +11,8 @@ from dm_control import mjcf
 from zarm_envs._paths import asset_path
 from zarm_envs.core import ObjectSensors, Task
 from zarm_envs.scene import TabletopScene
-from zarm_envs.tasks.goal_marker import add_goal_marker, check_point, move_goal_marker
+from zarm_envs.tasks.goal_marker import add_goal_marker, move_goal_marker
+from zarm_envs.tasks.options import check_point
 
 _PREFIX = "cube"
 _HALF = 0.025
@@ -55,7 +56,7 @@ class CubeTask(Task):
         cube = mjcf.from_path(str(asset_path("objects/cube.xml")))
         cube.model = _PREFIX
         # Parked on the table's far corner while the robot settles; moved at every reset.
-        low, high = scene.table.xy_bounds(margin=0.05)
+        low, _ = scene.table.xy_bounds(margin=0.05)
         scene.attach(cube, pos=(low[0], low[1], scene.table.top_z + _HALF), free_joint=_FREE_JOINT,
                      free_joint_damping=0.01)
         add_goal_marker(scene)

@@ -4,12 +4,12 @@ from __future__ import annotations
 
 from typing import Any
 
-import mujoco
 import numpy as np
 
 from zarm_envs.core import Task
 from zarm_envs.scene import TabletopScene
-from zarm_envs.tasks.goal_marker import add_goal_marker, check_point, move_goal_marker
+from zarm_envs.tasks.goal_marker import add_goal_marker, move_goal_marker
+from zarm_envs.tasks.options import check_point
 
 
 class ReachTask(Task):
