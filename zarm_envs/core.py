@@ -122,17 +122,28 @@ class Task(ABC):
         """The `reset(options=...)` keys this task accepts."""
         return frozenset({"goal"})
 
-    def compute_reward(self, achieved_goal: np.ndarray, desired_goal: np.ndarray, info: Any = None) -> np.ndarray:
-        """Reward over any leading batch shape: sparse -(d > threshold) as float32, or dense -d."""
-        d = np.linalg.norm(np.asarray(achieved_goal) - np.asarray(desired_goal), axis=-1)
+    @staticmethod
+    def goal_distance(achieved_goal: np.ndarray, desired_goal: np.ndarray) -> np.ndarray:
+        """Euclidean distance [m] over the last axis, for any leading batch shape."""
+        return np.linalg.norm(np.asarray(achieved_goal) - np.asarray(desired_goal), axis=-1)
+
+    def reward_from_distance(self, d: np.ndarray) -> np.ndarray:
+        """Sparse -(d > threshold) as float32, or dense -d."""
         if self.reward_type == "sparse":
             return -(d > self.distance_threshold).astype(np.float32)
         return -d
 
-    def is_success(self, achieved_goal: np.ndarray, desired_goal: np.ndarray) -> np.ndarray:
-        """1.0 where the goal is reached (d < threshold), as float32, over any batch shape."""
-        d = np.linalg.norm(np.asarray(achieved_goal) - np.asarray(desired_goal), axis=-1)
+    def success_from_distance(self, d: np.ndarray) -> np.ndarray:
+        """1.0 where the goal is reached (d < threshold), as float32."""
         return (d < self.distance_threshold).astype(np.float32)
+
+    def compute_reward(self, achieved_goal: np.ndarray, desired_goal: np.ndarray, info: Any = None) -> np.ndarray:
+        """Reward over any leading batch shape (Gymnasium-Robotics convention; `info` is ignored)."""
+        return self.reward_from_distance(self.goal_distance(achieved_goal, desired_goal))
+
+    def is_success(self, achieved_goal: np.ndarray, desired_goal: np.ndarray) -> np.ndarray:
+        """Success flag over any leading batch shape."""
+        return self.success_from_distance(self.goal_distance(achieved_goal, desired_goal))
 
 
 class RobotTaskEnv(gym.Env, EzPickle):
@@ -223,9 +234,10 @@ class RobotTaskEnv(gym.Env, EzPickle):
         self.robot.apply_action(self.data, a[:3] * ACTION_SCALE, a[3])
         self._physics_step()
         obs = self._observation()
-        info = {"is_success": self.task.is_success(obs["achieved_goal"], self.goal)}
+        distance = self.task.goal_distance(obs["achieved_goal"], self.goal)  # once for success and reward
+        info = {"is_success": self.task.success_from_distance(distance)}
         info.update(self.robot.info(self.data))
-        reward = self.task.compute_reward(obs["achieved_goal"], self.goal, info)
+        reward = self.task.reward_from_distance(distance)
         if self.render_mode == "human":
             self.render()
         return obs, reward, False, False, info
