@@ -1,0 +1,3 @@
+from zarm_envs.trainer.cli import main
+
+main()

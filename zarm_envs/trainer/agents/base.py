@@ -1,0 +1,121 @@
+"""What every agent offers the training loop, and the plumbing they share."""
+
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+from typing import Any
+
+import numpy as np
+import torch
+from torch import nn
+
+from zarm_envs.trainer.config import TrainConfig
+
+
+class Agent(ABC):
+    """An off-policy actor-critic on normalised inputs ``x = [norm(observation), norm(goal)]``.
+
+    Args:
+        in_dim: Size of ``x``.
+        action_dim: Size of the action.
+        max_action: Bound of the (symmetric) action box.
+        cfg: The run's configuration.
+    """
+
+    def __init__(self, in_dim: int, action_dim: int, max_action: float, cfg: TrainConfig) -> None:
+        self.in_dim = in_dim
+        self.action_dim = action_dim
+        self.max_action = float(max_action)
+        self.cfg = cfg
+        self.device = torch.device(cfg.device)
+        self.gamma = cfg.gamma
+        self.clip_return = 1.0 / (1.0 - cfg.gamma)
+        self.n_updates = 0
+
+    # --- what the loop calls -------------------------------------------------------------------------
+    @abstractmethod
+    def act(self, x: np.ndarray, explore: bool, rng: np.random.Generator) -> np.ndarray:
+        """Actions for a batch of inputs (deterministic when ``explore`` is False)."""
+
+    @abstractmethod
+    def update(self, x: torch.Tensor, action: torch.Tensor, reward: torch.Tensor, next_x: torch.Tensor,
+               weight: torch.Tensor) -> tuple[np.ndarray, dict[str, float]]:
+        """One gradient step; returns |TD error| per sample (for priorities) and scalar metrics."""
+
+    def update_targets(self) -> None:
+        """Polyak-average every (online, target) pair."""
+        with torch.no_grad():
+            for online, target in self.target_pairs():
+                for p, tp in zip(online.parameters(), target.parameters()):
+                    tp.mul_(self.cfg.polyak).add_(p, alpha=1.0 - self.cfg.polyak)
+
+    # --- what subclasses declare --------------------------------------------------------------------
+    @abstractmethod
+    def modules(self) -> dict[str, nn.Module]:
+        """Every network by name (online and target)."""
+
+    @abstractmethod
+    def optimizers(self) -> dict[str, torch.optim.Optimizer]:
+        """Every optimiser by name."""
+
+    @abstractmethod
+    def target_pairs(self) -> list[tuple[nn.Module, nn.Module]]:
+        """(online, target) network pairs."""
+
+    # --- shared helpers --------------------------------------------------------------------------------
+    def clip_target(self, y: torch.Tensor) -> torch.Tensor:
+        """Clip a TD target to the possible returns of a -1/0 reward: [-1/(1-gamma), 0]."""
+        return y.clamp(-self.clip_return, 0.0)
+
+    def tensor(self, x: np.ndarray) -> torch.Tensor:
+        """float32 tensor on the agent's device."""
+        return torch.as_tensor(x, dtype=torch.float32, device=self.device)
+
+    def exploration_noise(self, action: np.ndarray, rng: np.random.Generator) -> np.ndarray:
+        """Gaussian noise, clipping, then uniform random actions with probability random_eps."""
+        cfg = self.cfg
+        action = action + cfg.noise_eps * self.max_action * rng.standard_normal(action.shape)
+        action = np.clip(action, -self.max_action, self.max_action)
+        random_actions = rng.uniform(-self.max_action, self.max_action, size=action.shape)
+        use_random = rng.random(action.shape[0]) < cfg.resolved_random_eps()
+        return np.where(use_random[:, None], random_actions, action)
+
+    def state_dict(self) -> dict[str, Any]:
+        """Networks, optimisers and the update counter."""
+        return {"modules": {k: m.state_dict() for k, m in self.modules().items()},
+                "optimizers": {k: o.state_dict() for k, o in self.optimizers().items()},
+                "n_updates": self.n_updates, "extra": self.extra_state()}
+
+    def load_state_dict(self, state: dict[str, Any]) -> None:
+        """Restore from ``state_dict()``."""
+        for k, m in self.modules().items():
+            m.load_state_dict(state["modules"][k])
+        for k, o in self.optimizers().items():
+            o.load_state_dict(state["optimizers"][k])
+        self.n_updates = int(state["n_updates"])
+        self.load_extra_state(state.get("extra", {}))
+
+    def extra_state(self) -> dict[str, Any]:
+        """Anything else to checkpoint (e.g. SAC's log alpha)."""
+        return {}
+
+    def load_extra_state(self, state: dict[str, Any]) -> None:
+        """Restore ``extra_state()``."""
+
+
+def frozen(module: nn.Module):
+    """Context manager: no parameter gradients for ``module`` (the actor loss backpropagates through it)."""
+    return _Frozen(module)
+
+
+class _Frozen:
+    def __init__(self, module: nn.Module) -> None:
+        self.params = list(module.parameters())
+
+    def __enter__(self) -> None:
+        for p in self.params:
+            p.requires_grad_(False)
+
+    def __exit__(self, *exc: object) -> None:
+        for p in self.params:
+            p.requires_grad_(True)

@@ -1,0 +1,63 @@
+"""DDPG (Lillicrap et al. 2016) with HER's conventions: clipped targets, action L2, IS-weighted critic."""
+
+from __future__ import annotations
+
+import copy
+
+import numpy as np
+import torch
+from torch import nn
+
+from zarm_envs.trainer.agents.base import Agent, frozen
+from zarm_envs.trainer.config import TrainConfig
+from zarm_envs.trainer.networks import Critic, DeterministicActor
+
+
+class DDPG(Agent):
+    """Deterministic actor, one critic, target networks for both."""
+
+    def __init__(self, in_dim: int, action_dim: int, max_action: float, cfg: TrainConfig) -> None:
+        super().__init__(in_dim, action_dim, max_action, cfg)
+        self.actor = DeterministicActor(in_dim, action_dim, cfg.hidden, max_action).to(self.device)
+        self.critic = Critic(in_dim, action_dim, cfg.hidden, max_action).to(self.device)
+        self.actor_target = copy.deepcopy(self.actor)
+        self.critic_target = copy.deepcopy(self.critic)
+        self.actor_opt = torch.optim.Adam(self.actor.parameters(), lr=cfg.lr_actor)
+        self.critic_opt = torch.optim.Adam(self.critic.parameters(), lr=cfg.lr_critic)
+
+    def act(self, x: np.ndarray, explore: bool, rng: np.random.Generator) -> np.ndarray:
+        with torch.no_grad():
+            action = self.actor(self.tensor(x)).cpu().numpy().astype(np.float64)
+        return self.exploration_noise(action, rng) if explore else action
+
+    def update(self, x, action, reward, next_x, weight):
+        # Critic: y = clip(r + gamma Q'(x', pi'(x'))), loss = mean(w * (y - Q)^2).
+        with torch.no_grad():
+            y = self.clip_target(reward + self.gamma * self.critic_target(next_x, self.actor_target(next_x)))
+        delta = y - self.critic(x, action)
+        critic_loss = (weight * delta.pow(2)).mean()
+        self.critic_opt.zero_grad(set_to_none=True)
+        critic_loss.backward()
+        self.critic_opt.step()
+
+        # Actor (unweighted): maximise Q(x, pi(x)) with an L2 penalty on the normalised action.
+        pi = self.actor(x)
+        with frozen(self.critic):
+            actor_loss = -self.critic(x, pi).mean() + self.cfg.action_l2 * (pi / self.max_action).pow(2).mean()
+        self.actor_opt.zero_grad(set_to_none=True)
+        actor_loss.backward()
+        self.actor_opt.step()
+
+        self.n_updates += 1
+        td_abs = delta.detach().abs().cpu().numpy()
+        return td_abs, {"losses/qf1_loss": critic_loss.item(), "losses/actor_loss": actor_loss.item()}
+
+    def modules(self) -> dict[str, nn.Module]:
+        return {"actor": self.actor, "critic": self.critic, "actor_target": self.actor_target,
+                "critic_target": self.critic_target}
+
+    def optimizers(self) -> dict[str, torch.optim.Optimizer]:
+        return {"actor": self.actor_opt, "critic": self.critic_opt}
+
+    def target_pairs(self) -> list[tuple[nn.Module, nn.Module]]:
+        return [(self.actor, self.actor_target), (self.critic, self.critic_target)]

@@ -1,0 +1,107 @@
+"""SAC (Haarnoja et al. 2018) with a fixed entropy coefficient by default (tuned: sac_alpha <= 0)."""
+
+from __future__ import annotations
+
+import copy
+import math
+
+import numpy as np
+import torch
+from torch import nn
+
+from zarm_envs.trainer.agents.base import Agent, frozen
+from zarm_envs.trainer.config import TrainConfig
+from zarm_envs.trainer.networks import Critic, GaussianActor
+
+
+class SAC(Agent):
+    """Squashed-Gaussian actor, two critics with targets; the target includes the entropy term.
+
+    Automatic entropy tuning often fails on Fetch tasks (see the reference), hence the fixed default.
+    """
+
+    def __init__(self, in_dim: int, action_dim: int, max_action: float, cfg: TrainConfig) -> None:
+        super().__init__(in_dim, action_dim, max_action, cfg)
+        self.actor = GaussianActor(in_dim, action_dim, cfg.hidden, max_action).to(self.device)
+        self.critic1 = Critic(in_dim, action_dim, cfg.hidden, max_action).to(self.device)
+        self.critic2 = Critic(in_dim, action_dim, cfg.hidden, max_action).to(self.device)
+        self.critic1_target = copy.deepcopy(self.critic1)
+        self.critic2_target = copy.deepcopy(self.critic2)
+        self.actor_opt = torch.optim.Adam(self.actor.parameters(), lr=cfg.lr_actor)
+        critic_params = list(self.critic1.parameters()) + list(self.critic2.parameters())
+        self.critic_opt = torch.optim.Adam(critic_params, lr=cfg.lr_critic)
+        self.tune_alpha = cfg.sac_alpha <= 0
+        self.target_entropy = -float(action_dim)
+        start = 0.02 if self.tune_alpha else cfg.sac_alpha
+        self.log_alpha = torch.tensor(math.log(start), device=self.device, requires_grad=self.tune_alpha)
+        self.alpha_opt = torch.optim.Adam([self.log_alpha], lr=cfg.lr_actor) if self.tune_alpha else None
+
+    @property
+    def alpha(self) -> float:
+        """Current entropy coefficient."""
+        return float(self.log_alpha.exp())
+
+    def act(self, x: np.ndarray, explore: bool, rng: np.random.Generator) -> np.ndarray:
+        with torch.no_grad():
+            action, _ = self.actor(self.tensor(x), deterministic=not explore)
+        action = action.cpu().numpy().astype(np.float64)
+        if explore and self.cfg.resolved_random_eps() > 0:
+            use_random = rng.random(action.shape[0]) < self.cfg.resolved_random_eps()
+            random_actions = rng.uniform(-self.max_action, self.max_action, size=action.shape)
+            action = np.where(use_random[:, None], random_actions, action)
+        return action
+
+    def update(self, x, action, reward, next_x, weight):
+        alpha = self.log_alpha.detach().exp()
+        # Critics: y = clip(r + gamma (min Q'(x', a') - alpha log pi(a'|x'))), a' ~ pi(.|x').
+        with torch.no_grad():
+            next_action, next_logp = self.actor(next_x)
+            next_q = torch.min(self.critic1_target(next_x, next_action), self.critic2_target(next_x, next_action))
+            y = self.clip_target(reward + self.gamma * (next_q - alpha * next_logp))
+        delta1 = y - self.critic1(x, action)
+        delta2 = y - self.critic2(x, action)
+        critic_loss = (weight * (delta1.pow(2) + delta2.pow(2))).mean()
+        self.critic_opt.zero_grad(set_to_none=True)
+        critic_loss.backward()
+        self.critic_opt.step()
+
+        # Actor (unweighted): minimise alpha log pi - min Q.
+        pi, logp = self.actor(x)
+        with frozen(self.critic1), frozen(self.critic2):
+            q_pi = torch.min(self.critic1(x, pi), self.critic2(x, pi))
+        actor_loss = (alpha * logp - q_pi).mean()
+        self.actor_opt.zero_grad(set_to_none=True)
+        actor_loss.backward()
+        self.actor_opt.step()
+
+        if self.alpha_opt is not None:
+            alpha_loss = -(self.log_alpha * (logp.detach() + self.target_entropy)).mean()
+            self.alpha_opt.zero_grad(set_to_none=True)
+            alpha_loss.backward()
+            self.alpha_opt.step()
+
+        self.n_updates += 1
+        td_abs = delta1.detach().abs().cpu().numpy()
+        return td_abs, {"losses/qf_loss": critic_loss.item(), "losses/actor_loss": actor_loss.item(),
+                        "losses/alpha": float(alpha)}
+
+    def modules(self) -> dict[str, nn.Module]:
+        return {"actor": self.actor, "critic1": self.critic1, "critic2": self.critic2,
+                "critic1_target": self.critic1_target, "critic2_target": self.critic2_target}
+
+    def optimizers(self) -> dict[str, torch.optim.Optimizer]:
+        opts = {"actor": self.actor_opt, "critic": self.critic_opt}
+        if self.alpha_opt is not None:
+            opts["alpha"] = self.alpha_opt
+        return opts
+
+    def target_pairs(self) -> list[tuple[nn.Module, nn.Module]]:
+        return [(self.critic1, self.critic1_target), (self.critic2, self.critic2_target)]
+
+    def extra_state(self):
+        return {"log_alpha": self.log_alpha.detach().cpu().clone()}
+
+    def load_extra_state(self, state):
+        if "log_alpha" in state:
+            with torch.no_grad():
+                self.log_alpha.copy_(state["log_alpha"])

@@ -1,0 +1,82 @@
+"""TD3 (Fujimoto et al. 2018): twin critics, target-policy smoothing, delayed actor; HER conventions."""
+
+from __future__ import annotations
+
+import copy
+
+import numpy as np
+import torch
+from torch import nn
+
+from zarm_envs.trainer.agents.base import Agent, frozen
+from zarm_envs.trainer.config import TrainConfig
+from zarm_envs.trainer.networks import Critic, DeterministicActor
+
+
+class TD3(Agent):
+    """Deterministic actor, two critics; the priority is |y - Q1| of the sample trained on."""
+
+    def __init__(self, in_dim: int, action_dim: int, max_action: float, cfg: TrainConfig) -> None:
+        super().__init__(in_dim, action_dim, max_action, cfg)
+        self.actor = DeterministicActor(in_dim, action_dim, cfg.hidden, max_action).to(self.device)
+        self.critic1 = Critic(in_dim, action_dim, cfg.hidden, max_action).to(self.device)
+        self.critic2 = Critic(in_dim, action_dim, cfg.hidden, max_action).to(self.device)
+        self.actor_target = copy.deepcopy(self.actor)
+        self.critic1_target = copy.deepcopy(self.critic1)
+        self.critic2_target = copy.deepcopy(self.critic2)
+        self.actor_opt = torch.optim.Adam(self.actor.parameters(), lr=cfg.lr_actor)
+        critic_params = list(self.critic1.parameters()) + list(self.critic2.parameters())
+        self.critic_opt = torch.optim.Adam(critic_params, lr=cfg.lr_critic)
+        self._last_actor_loss = 0.0
+
+    def act(self, x: np.ndarray, explore: bool, rng: np.random.Generator) -> np.ndarray:
+        with torch.no_grad():
+            action = self.actor(self.tensor(x)).cpu().numpy().astype(np.float64)
+        return self.exploration_noise(action, rng) if explore else action
+
+    def update(self, x, action, reward, next_x, weight):
+        cfg = self.cfg
+        # Critics: smoothed target action, y = clip(r + gamma min(Q1', Q2')), IS-weighted squared errors.
+        with torch.no_grad():
+            noise = (torch.randn_like(action) * cfg.td3_target_noise).clamp(-cfg.td3_noise_clip, cfg.td3_noise_clip)
+            next_action = (self.actor_target(next_x) + noise * self.max_action).clamp(-self.max_action, self.max_action)
+            next_q = torch.min(self.critic1_target(next_x, next_action), self.critic2_target(next_x, next_action))
+            y = self.clip_target(reward + self.gamma * next_q)
+        delta1 = y - self.critic1(x, action)
+        delta2 = y - self.critic2(x, action)
+        critic_loss = (weight * (delta1.pow(2) + delta2.pow(2))).mean()
+        self.critic_opt.zero_grad(set_to_none=True)
+        critic_loss.backward()
+        self.critic_opt.step()
+
+        # Actor (unweighted), every td3_policy_delay critic steps.
+        if self.n_updates % cfg.td3_policy_delay == 0:
+            pi = self.actor(x)
+            with frozen(self.critic1):
+                actor_loss = -self.critic1(x, pi).mean() + cfg.action_l2 * (pi / self.max_action).pow(2).mean()
+            self.actor_opt.zero_grad(set_to_none=True)
+            actor_loss.backward()
+            self.actor_opt.step()
+            self._last_actor_loss = actor_loss.item()
+
+        self.n_updates += 1
+        td_abs = delta1.detach().abs().cpu().numpy()
+        return td_abs, {"losses/qf_loss": critic_loss.item(), "losses/actor_loss": self._last_actor_loss}
+
+    def modules(self) -> dict[str, nn.Module]:
+        return {"actor": self.actor, "critic1": self.critic1, "critic2": self.critic2,
+                "actor_target": self.actor_target, "critic1_target": self.critic1_target,
+                "critic2_target": self.critic2_target}
+
+    def optimizers(self) -> dict[str, torch.optim.Optimizer]:
+        return {"actor": self.actor_opt, "critic": self.critic_opt}
+
+    def target_pairs(self) -> list[tuple[nn.Module, nn.Module]]:
+        return [(self.actor, self.actor_target), (self.critic1, self.critic1_target),
+                (self.critic2, self.critic2_target)]
+
+    def extra_state(self):
+        return {"last_actor_loss": self._last_actor_loss}
+
+    def load_extra_state(self, state):
+        self._last_actor_loss = float(state.get("last_actor_loss", 0.0))

@@ -1,0 +1,98 @@
+"""Command lines: ``zarm-train`` (train or resume a run) and ``zarm-eval`` (success rate, optional GIF)."""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import sys
+from pathlib import Path
+
+from zarm_envs.trainer.config import TrainConfig, field_docs
+from zarm_envs.trainer.errors import TrainerError
+
+
+def _train_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="zarm-train",
+        description="Train DDPG / TD3 / SAC with HER or prioritized HER (PHER) on a goal env.",
+        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+    )
+    docs = field_docs(TrainConfig)
+    defaults = TrainConfig()
+    for f in dataclasses.fields(TrainConfig):
+        flag = "--" + f.name.replace("_", "-")
+        default = getattr(defaults, f.name)
+        # SUPPRESS: only flags given on the command line appear in the namespace (needed for --resume).
+        kwargs = {"help": f"{docs.get(f.name, '')} (default: {default})", "default": argparse.SUPPRESS}
+        if isinstance(default, bool):
+            parser.add_argument(flag, action=argparse.BooleanOptionalAction, **kwargs)
+        elif isinstance(default, tuple):
+            parser.add_argument(flag, type=int, nargs="+", metavar="WIDTH", **kwargs)
+        else:
+            parser.add_argument(flag, type=type(default), **kwargs)
+    parser.add_argument("--resume", metavar="RUN_DIR_OR_CHECKPOINT", default=None,
+                        help="continue a run from its checkpoint (the stored config is used; only --epochs, "
+                             "--device, --torch-threads, --progress-bar, --tensorboard, --run-dir may be given)")
+    parser.formatter_class = argparse.RawDescriptionHelpFormatter
+    return parser
+
+
+def train_main(argv: list[str] | None = None) -> int:
+    """Entry point of ``zarm-train``; returns the exit status (130 after Ctrl-C, 2 on a bad argument)."""
+    args = vars(_train_parser().parse_args(argv))
+    resume = args.pop("resume")
+    if "hidden" in args:
+        args["hidden"] = tuple(args["hidden"])
+    from zarm_envs.trainer.loop import config_for_resume, train
+
+    try:
+        if resume is not None:
+            cfg, payload = config_for_resume(resume, args)
+            print(f"resuming {cfg.run_dir} at epoch {payload['progress']['epoch']} cycle {payload['progress']['cycle']}")
+        else:
+            cfg, payload = TrainConfig(**args).validate(), None
+            if not cfg.run_dir:
+                cfg.run_dir = cfg.default_run_dir()
+        result = train(cfg, resume_payload=payload)
+    except TrainerError as exc:
+        print(f"zarm-train: error: {exc}", file=sys.stderr)
+        return 2
+    last = result.history[-1] if result.history else {}
+    print(f"run folder: {result.run_dir} (progress.csv, curve.png, checkpoint.pt"
+          f"{', tb/' if cfg.tensorboard else ''}); epochs done: {len(result.history)}; "
+          f"last test success: {last.get('test_success', float('nan')):.2f}")
+    return 130 if result.interrupted else 0
+
+
+def _eval_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="zarm-eval", description="Success rate of a trained checkpoint.")
+    parser.add_argument("checkpoint", help="checkpoint.pt or the run folder holding it")
+    parser.add_argument("--episodes", type=int, default=50, help="deterministic episodes (default: 50)")
+    parser.add_argument("--seed", type=int, default=12345, help="seed of the evaluation resets (default: 12345)")
+    parser.add_argument("--gif", default=None, help="write the first --gif-episodes episodes to this GIF")
+    parser.add_argument("--gif-episodes", type=int, default=3, help="episodes in the GIF (default: 3)")
+    parser.add_argument("--camera", default=None, help="camera_name for the GIF (zarm envs: overview, front, side, top)")
+    parser.add_argument("--device", default="cpu", help="torch device (default: cpu)")
+    return parser
+
+
+def eval_main(argv: list[str] | None = None) -> int:
+    """Entry point of ``zarm-eval``: prints the success rate; returns the exit status."""
+    args = _eval_parser().parse_args(argv)
+    from zarm_envs.trainer.evaluate import evaluate_checkpoint
+
+    try:
+        success, n = evaluate_checkpoint(args.checkpoint, episodes=args.episodes, seed=args.seed, gif=args.gif,
+                                         gif_episodes=args.gif_episodes, camera=args.camera, device=args.device)
+    except TrainerError as exc:
+        print(f"zarm-eval: error: {exc}", file=sys.stderr)
+        return 2
+    print(f"success {success:.3f} over {n} episodes")
+    if args.gif:
+        print(f"wrote {Path(args.gif)}")
+    return 0
+
+
+def main() -> None:
+    """``python -m zarm_envs.trainer``: same as zarm-train."""
+    raise SystemExit(train_main())

@@ -1,0 +1,166 @@
+"""Training configuration: one dataclass, one docstring per field (the CLI's help text is read from them)."""
+
+from __future__ import annotations
+
+import ast
+import dataclasses
+import inspect
+import textwrap
+from dataclasses import dataclass
+from functools import lru_cache
+
+from zarm_envs.trainer.errors import ConfigError
+
+ALGOS = ("ddpg", "td3", "sac")
+REPLAYS = ("her", "pher-rank", "pher-prop")
+GOAL_STRATEGIES = ("future", "final", "episode")
+
+
+@dataclass
+class TrainConfig:
+    """Everything that defines a run. Defaults follow OpenAI baselines' HER (see the trainer README)."""
+
+    env: str = "zarm_envs/FetchReach-v0"
+    """Gymnasium goal-env id; `module:Id` imports `module` first (e.g. `gymnasium_robotics:FetchPush-v4`)."""
+    algo: str = "td3"
+    """Agent: ddpg, td3 or sac."""
+    replay: str = "pher-rank"
+    """Replay: her (uniform HER), pher-rank (rank-based priorities) or pher-prop (proportional priorities)."""
+    seed: int = 0
+    """Seed of numpy, torch and every environment reset."""
+    epochs: int = 50
+    """Number of epochs to train (the total, also when resuming)."""
+    cycles_per_epoch: int = 50
+    """Cycles per epoch; one cycle = episodes_per_cycle episodes, then updates_per_cycle gradient steps."""
+    episodes_per_cycle: int = 1
+    """Exploration episodes collected per cycle (1 epoch = 50 x 1 episodes x 50 steps = 2,500 env steps)."""
+    updates_per_cycle: int = 40
+    """Gradient steps per cycle (40 -> 2,000 updates per epoch, as baselines)."""
+    batch_size: int = 256
+    """Mini-batch size of every gradient step."""
+    buffer_size: int = 1_000_000
+    """Replay capacity in transitions (rounded down to whole episodes)."""
+    n_test_episodes: int = 10
+    """Deterministic test episodes at the end of every epoch."""
+    hidden: tuple[int, ...] = (256, 256, 256)
+    """Hidden layer widths of every actor and critic MLP."""
+    lr_actor: float = 1e-3
+    """Adam learning rate of the actor."""
+    lr_critic: float = 1e-3
+    """Adam learning rate of the critic(s)."""
+    gamma: float = 0.98
+    """Discount factor; targets are clipped to [-1/(1-gamma), 0]."""
+    polyak: float = 0.95
+    """Target networks: theta_targ <- polyak * theta_targ + (1 - polyak) * theta, once per cycle."""
+    action_l2: float = 1.0
+    """DDPG/TD3: weight of the L2 penalty on the actor's (normalised) actions."""
+    random_eps: float = -1.0
+    """Probability of a uniform random action while exploring; -1 = default (0.3 for DDPG/TD3, 0 for SAC)."""
+    noise_eps: float = 0.2
+    """DDPG/TD3: standard deviation of the Gaussian exploration noise, as a fraction of the action bound."""
+    td3_target_noise: float = 0.2
+    """TD3: standard deviation of the target-policy smoothing noise."""
+    td3_noise_clip: float = 0.5
+    """TD3: clip of the target-policy smoothing noise."""
+    td3_policy_delay: int = 2
+    """TD3: one actor update every this many critic updates."""
+    sac_alpha: float = 0.02
+    """SAC: entropy coefficient; a value <= 0 means tuned automatically towards entropy -dim(A)."""
+    her_strategy: str = "future"
+    """HER goal selection: future (t+1..T of the same episode), final (T) or episode (1..T)."""
+    her_k: float = 4.0
+    """HER ratio k: a sample is relabelled with probability 1 - 1/(1+k) (k = 4 -> 0.8)."""
+    alpha: float = -1.0
+    """Priority exponent; -1 = default (0.6 for both prioritizations, the seed paper's best value)."""
+    beta0: float = 0.4
+    """Initial IS exponent, annealed linearly to 1 over the planned env steps."""
+    priority_eps: float = 1e-6
+    """Added to |TD error| to form a priority (no clipping)."""
+    rank_sort_every: int = 40
+    """Rank-based: re-sort the ranks after this many priority updates (and whenever new data arrived)."""
+    clip_obs: float = 200.0
+    """Raw observations and goals are clipped to +-clip_obs before normalisation."""
+    norm_eps: float = 0.01
+    """Normaliser: standard deviations below this are raised to it."""
+    norm_clip: float = 5.0
+    """Normaliser: normalised inputs are clipped to +-norm_clip."""
+    device: str = "cpu"
+    """torch device: cpu, cuda or cuda:N."""
+    torch_threads: int = 1
+    """torch intra-op threads (1 suits a shared 2-core machine)."""
+    run_dir: str = ""
+    """Output folder (checkpoint.pt, progress.csv, curve.png, tb/); empty = runs/<env>_<algo>_<replay>_s<seed>."""
+    tensorboard: bool = True
+    """Write TensorBoard event files under run_dir/tb."""
+    progress_bar: bool = True
+    """Show a tqdm progress bar with success rate and steps/s."""
+
+    def resolved_random_eps(self) -> float:
+        """Exploration probability of uniform random actions after applying the per-algorithm default."""
+        if self.random_eps >= 0:
+            return self.random_eps
+        return 0.0 if self.algo == "sac" else 0.3
+
+    def resolved_alpha(self) -> float:
+        """Priority exponent after applying the default."""
+        return 0.6 if self.alpha < 0 else self.alpha
+
+    def default_run_dir(self) -> str:
+        """runs/<env>_<algo>_<replay>_s<seed> with the env id made file-name safe."""
+        safe = "".join(c if c.isalnum() or c in "-_" else "_" for c in self.env)
+        return f"runs/{safe}_{self.algo}_{self.replay}_s{self.seed}"
+
+    def validate(self) -> "TrainConfig":
+        """Check every value; raises `ConfigError` naming the bad one and what is allowed."""
+        if self.algo not in ALGOS:
+            raise ConfigError(f"unknown algo {self.algo!r}; choose one of {', '.join(ALGOS)}")
+        if self.replay not in REPLAYS:
+            raise ConfigError(f"unknown replay {self.replay!r}; choose one of {', '.join(REPLAYS)}")
+        if self.her_strategy not in GOAL_STRATEGIES:
+            raise ConfigError(f"unknown her_strategy {self.her_strategy!r}; choose one of {', '.join(GOAL_STRATEGIES)}")
+        positive = ("epochs", "cycles_per_epoch", "episodes_per_cycle", "batch_size", "buffer_size",
+                    "td3_policy_delay", "rank_sort_every", "torch_threads")
+        for name in positive:
+            if getattr(self, name) < 1:
+                raise ConfigError(f"{name} must be >= 1, got {getattr(self, name)}")
+        for name in ("updates_per_cycle", "n_test_episodes", "her_k"):
+            if getattr(self, name) < 0:
+                raise ConfigError(f"{name} must be >= 0, got {getattr(self, name)}")
+        if not 0 < self.gamma < 1:
+            raise ConfigError(f"gamma must lie in (0, 1), got {self.gamma}")
+        if not 0 <= self.polyak < 1:
+            raise ConfigError(f"polyak must lie in [0, 1), got {self.polyak}")
+        if not 0 <= self.beta0 <= 1:
+            raise ConfigError(f"beta0 must lie in [0, 1], got {self.beta0}")
+        if self.random_eps > 1:
+            raise ConfigError(f"random_eps must be <= 1 (or -1 for the default), got {self.random_eps}")
+        if not self.hidden or min(self.hidden) < 1:
+            raise ConfigError(f"hidden must be a non-empty list of positive widths, got {self.hidden}")
+        if not (self.device == "cpu" or self.device.startswith("cuda")):
+            raise ConfigError(f"unknown device {self.device!r}; use cpu, cuda or cuda:N")
+        return self
+
+
+@lru_cache(maxsize=None)
+def field_docs(cls: type = TrainConfig) -> dict[str, str]:
+    """The attribute docstring of each dataclass field, read from the class source."""
+    tree = ast.parse(textwrap.dedent(inspect.getsource(cls)))
+    body = tree.body[0].body  # type: ignore[attr-defined]
+    docs: dict[str, str] = {}
+    for node, after in zip(body, body[1:]):
+        if isinstance(node, ast.AnnAssign) and isinstance(node.target, ast.Name):
+            if isinstance(after, ast.Expr) and isinstance(after.value, ast.Constant):
+                docs[node.target.id] = str(after.value.value)
+    return docs
+
+
+def config_from_dict(values: dict) -> TrainConfig:
+    """Build a config from a plain dict (e.g. one stored in a checkpoint); unknown keys are an error."""
+    names = {f.name for f in dataclasses.fields(TrainConfig)}
+    unknown = sorted(set(values) - names)
+    if unknown:
+        raise ConfigError(f"unknown config keys {unknown}; known: {sorted(names)}")
+    values = dict(values)
+    if "hidden" in values:
+        values["hidden"] = tuple(int(h) for h in values["hidden"])
+    return TrainConfig(**values).validate()

@@ -1,0 +1,66 @@
+"""MLPs for actors and critics (3 x 256 ReLU by default; the input is normalised [observation, goal])."""
+
+from __future__ import annotations
+
+import math
+
+import torch
+from torch import nn
+
+
+def mlp(in_dim: int, out_dim: int, hidden: tuple[int, ...]) -> nn.Sequential:
+    """Linear-ReLU stack ending in a linear layer."""
+    layers: list[nn.Module] = []
+    for width in hidden:
+        layers += [nn.Linear(in_dim, width), nn.ReLU()]
+        in_dim = width
+    layers.append(nn.Linear(in_dim, out_dim))
+    return nn.Sequential(*layers)
+
+
+class DeterministicActor(nn.Module):
+    """a = max_action * tanh(MLP(x))."""
+
+    def __init__(self, in_dim: int, action_dim: int, hidden: tuple[int, ...], max_action: float) -> None:
+        super().__init__()
+        self.net = mlp(in_dim, action_dim, hidden)
+        self.max_action = float(max_action)
+
+    def forward(self, x: torch.Tensor) -> torch.Tensor:
+        return self.max_action * torch.tanh(self.net(x))
+
+
+class Critic(nn.Module):
+    """Q(x, a / max_action)."""
+
+    def __init__(self, in_dim: int, action_dim: int, hidden: tuple[int, ...], max_action: float) -> None:
+        super().__init__()
+        self.net = mlp(in_dim + action_dim, 1, hidden)
+        self.max_action = float(max_action)
+
+    def forward(self, x: torch.Tensor, action: torch.Tensor) -> torch.Tensor:
+        return self.net(torch.cat([x, action / self.max_action], dim=-1)).squeeze(-1)
+
+
+LOG_STD_MIN, LOG_STD_MAX = -5.0, 2.0
+
+
+class GaussianActor(nn.Module):
+    """Tanh-squashed Gaussian policy: returns an action and its log-probability (with the tanh correction)."""
+
+    def __init__(self, in_dim: int, action_dim: int, hidden: tuple[int, ...], max_action: float) -> None:
+        super().__init__()
+        self.net = mlp(in_dim, 2 * action_dim, hidden)
+        self.max_action = float(max_action)
+
+    def forward(self, x: torch.Tensor, deterministic: bool = False) -> tuple[torch.Tensor, torch.Tensor]:
+        mean, log_std = self.net(x).chunk(2, dim=-1)
+        if deterministic:
+            return self.max_action * torch.tanh(mean), torch.zeros(x.shape[0], device=x.device)
+        log_std = LOG_STD_MIN + 0.5 * (LOG_STD_MAX - LOG_STD_MIN) * (torch.tanh(log_std) + 1)
+        std = log_std.exp()
+        u = mean + std * torch.randn_like(mean)
+        # log N(u; mean, std) - sum log(1 - tanh(u)^2), the latter in a numerically stable form.
+        log_prob = (-0.5 * ((u - mean) / std) ** 2 - log_std - 0.5 * math.log(2 * math.pi)).sum(-1)
+        log_prob = log_prob - (2 * (math.log(2) - u - nn.functional.softplus(-2 * u))).sum(-1)
+        return self.max_action * torch.tanh(u), log_prob

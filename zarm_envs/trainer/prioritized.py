@@ -1,0 +1,217 @@
+"""Which stored transitions a mini-batch trains on: uniform, proportional or rank-based priorities.
+
+Priority design (design A of the reference): one priority per *stored* transition (episode slot, t). Goals
+are relabelled at sampling time; the |TD error| of the relabelled sample that was trained on is written back
+to the stored transition it came from. So a priority is a running, noisy estimate of how surprising that
+transition is over the goals HER draws for it. Chosen over B (one priority per (transition, goal) pair,
+(1 + k) x memory and goals frozen at storage) and C (two-level episode/pair trees) because it keeps HER's
+fresh relabelling at every sample, costs one float per transition, and makes uniform HER exactly the same
+code path with priorities switched off. The cost: a priority measured under one relabelled goal is reused
+for the next, different goal.
+
+Importance-sampling weights: w_i = (N P(i))^-beta / max_j (N P(j))^-beta, normalised by the maximum over
+*all filled transitions* (not over the batch), so w lies in (0, 1] and does not depend on what else was
+drawn. Proportional: max_j comes from the min-tree (smallest priority), so w_i = (p_i / p_min)^-beta.
+Rank-based: the smallest probability is that of the last rank N, so w_i = (rank_i / N)^(alpha * beta).
+Empty slots hold no priority and never enter either minimum. beta is annealed by training progress
+(planned env steps), not by sample calls.
+"""
+
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+from typing import Any
+
+import numpy as np
+
+from zarm_envs.trainer.errors import ReplayError
+from zarm_envs.trainer.sum_tree import MinTree, SumTree
+
+
+class Prioritizer(ABC):
+    """Chooses flat transition indices in [0, capacity) and their importance-sampling weights."""
+
+    def __init__(self, capacity: int) -> None:
+        self.capacity = int(capacity)
+        self.beta = 1.0
+
+    @abstractmethod
+    def add(self, indices: np.ndarray) -> None:
+        """Register freshly written transitions (overwriting whatever those slots held)."""
+
+    @abstractmethod
+    def sample(self, batch_size: int, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
+        """Draw ``batch_size`` filled transition indices; returns (indices int64, IS weights float32)."""
+
+    def update(self, indices: np.ndarray, td_abs: np.ndarray) -> None:
+        """Write back |TD error| of the samples trained on (no-op for uniform sampling)."""
+
+    @abstractmethod
+    def state_dict(self) -> dict[str, Any]:
+        """Arrays and scalars needed to restore this prioritizer."""
+
+    @abstractmethod
+    def load_state_dict(self, state: dict[str, Any]) -> None:
+        """Restore from ``state_dict()``."""
+
+
+class UniformPrioritizer(Prioritizer):
+    """Plain HER: every filled transition equally likely, all weights 1."""
+
+    def __init__(self, capacity: int) -> None:
+        super().__init__(capacity)
+        self.filled = np.zeros(capacity, dtype=bool)
+        self._valid: np.ndarray | None = None
+
+    def add(self, indices: np.ndarray) -> None:
+        self.filled[np.asarray(indices, dtype=np.int64)] = True
+        self._valid = None
+
+    def sample(self, batch_size: int, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
+        if self._valid is None:
+            self._valid = np.flatnonzero(self.filled)
+        if self._valid.size == 0:
+            raise ReplayError("cannot sample from an empty replay buffer")
+        idx = self._valid[rng.integers(0, self._valid.size, size=batch_size)]
+        return idx, np.ones(batch_size, dtype=np.float32)
+
+    def state_dict(self) -> dict[str, Any]:
+        return {"filled": np.flatnonzero(self.filled)}
+
+    def load_state_dict(self, state: dict[str, Any]) -> None:
+        self.filled[:] = False
+        self.filled[state["filled"]] = True
+        self._valid = None
+
+
+class ProportionalPrioritizer(Prioritizer):
+    """P(i) = p_i^alpha / sum_k p_k^alpha with p = |delta| + eps, via a sum-tree and a min-tree."""
+
+    def __init__(self, capacity: int, alpha: float = 0.6, eps: float = 1e-6) -> None:
+        super().__init__(capacity)
+        self.alpha = float(alpha)
+        self.eps = float(eps)
+        self.sum_tree = SumTree(capacity)
+        self.min_tree = MinTree(capacity)
+        self.max_priority = 1.0
+        self.n_filled = 0
+
+    def add(self, indices: np.ndarray) -> None:
+        indices = np.asarray(indices, dtype=np.int64)
+        value = self.max_priority**self.alpha
+        self.n_filled += int(np.count_nonzero(self.sum_tree[indices] == 0))
+        self.sum_tree.update(indices, value)
+        self.min_tree.update(indices, value)
+
+    def sample(self, batch_size: int, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
+        idx = self.sum_tree.sample_stratified(batch_size, rng)
+        p = self.sum_tree[idx]
+        weights = (p / self.min_tree.min) ** (-self.beta)
+        return idx, weights.astype(np.float32)
+
+    def update(self, indices: np.ndarray, td_abs: np.ndarray) -> None:
+        priority = np.abs(np.asarray(td_abs, dtype=np.float64)) + self.eps
+        self.max_priority = max(self.max_priority, float(priority.max()))
+        value = priority**self.alpha
+        self.sum_tree.update(indices, value)
+        self.min_tree.update(indices, value)
+
+    def probabilities(self, indices: np.ndarray) -> np.ndarray:
+        """P(i) of the given leaves."""
+        return self.sum_tree[indices] / self.sum_tree.total
+
+    def state_dict(self) -> dict[str, Any]:
+        filled = np.flatnonzero(self.sum_tree.values() > 0)
+        return {"indices": filled, "values": self.sum_tree.values()[filled].copy(),
+                "max_priority": self.max_priority}
+
+    def load_state_dict(self, state: dict[str, Any]) -> None:
+        self.sum_tree = SumTree(self.capacity)
+        self.min_tree = MinTree(self.capacity)
+        self.sum_tree.update(state["indices"], state["values"])
+        self.min_tree.update(state["indices"], state["values"])
+        self.max_priority = float(state["max_priority"])
+        self.n_filled = int(len(state["indices"]))
+
+
+class RankPrioritizer(Prioritizer):
+    """P(rank r) = r^-alpha / sum_{k<=N} k^-alpha, ranks by |delta| descending, kept current by argsort.
+
+    The ranks are re-sorted (one ``np.argsort``) at the first sample after new transitions arrived, and after
+    every ``sort_every`` priority updates. Sampling is stratified over the power law: the probability mass is
+    cut into ``batch_size`` equal strata and one rank is drawn from each by inverse CDF, so the ranks follow
+    the power law exactly (marginally).
+    """
+
+    def __init__(self, capacity: int, alpha: float = 0.6, eps: float = 1e-6, sort_every: int = 40) -> None:
+        super().__init__(capacity)
+        self.alpha = float(alpha)
+        self.eps = float(eps)
+        self.sort_every = int(sort_every)
+        self.priority = np.zeros(capacity, dtype=np.float64)  # 0 = empty slot
+        self.max_priority = 1.0
+        self._cdf = np.cumsum(np.arange(1, capacity + 1, dtype=np.float64) ** -self.alpha)
+        self._order = np.zeros(0, dtype=np.int64)
+        self._dirty = True
+        self._updates_since_sort = 0
+
+    def add(self, indices: np.ndarray) -> None:
+        self.priority[np.asarray(indices, dtype=np.int64)] = self.max_priority
+        self._dirty = True
+
+    def _sort(self) -> None:
+        filled = np.flatnonzero(self.priority > 0)
+        self._order = filled[np.argsort(-self.priority[filled], kind="stable")]
+        self._dirty = False
+        self._updates_since_sort = 0
+
+    @property
+    def n(self) -> int:
+        """Number of ranked transitions (filled slots at the last sort)."""
+        return int(self._order.size)
+
+    def sample_ranks(self, batch_size: int, rng: np.random.Generator) -> np.ndarray:
+        """Stratified draw of 0-based ranks in [0, N) following the power law."""
+        if self._dirty or self._updates_since_sort >= self.sort_every:
+            self._sort()
+        n = self.n
+        if n == 0:
+            raise ReplayError("cannot sample from an empty replay buffer")
+        total = self._cdf[n - 1]
+        mass = (np.arange(batch_size) + rng.random(batch_size)) / batch_size * total
+        return np.minimum(np.searchsorted(self._cdf[:n], mass, side="right"), n - 1)
+
+    def sample(self, batch_size: int, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
+        ranks = self.sample_ranks(batch_size, rng)
+        weights = ((ranks + 1) / self.n) ** (self.alpha * self.beta)
+        return self._order[ranks], weights.astype(np.float32)
+
+    def update(self, indices: np.ndarray, td_abs: np.ndarray) -> None:
+        priority = np.abs(np.asarray(td_abs, dtype=np.float64)) + self.eps
+        self.max_priority = max(self.max_priority, float(priority.max()))
+        self.priority[np.asarray(indices, dtype=np.int64)] = priority
+        self._updates_since_sort += 1
+
+    def state_dict(self) -> dict[str, Any]:
+        filled = np.flatnonzero(self.priority > 0)
+        return {"indices": filled, "values": self.priority[filled].copy(), "max_priority": self.max_priority,
+                "order": self._order.copy(), "dirty": self._dirty, "updates_since_sort": self._updates_since_sort}
+
+    def load_state_dict(self, state: dict[str, Any]) -> None:
+        self.priority[:] = 0
+        self.priority[state["indices"]] = state["values"]
+        self.max_priority = float(state["max_priority"])
+        self._order = np.asarray(state["order"], dtype=np.int64)
+        self._dirty = bool(state["dirty"])
+        self._updates_since_sort = int(state["updates_since_sort"])
+
+
+def make_prioritizer(replay: str, capacity: int, alpha: float, eps: float, sort_every: int) -> Prioritizer:
+    """The prioritizer for a replay name: her -> uniform, pher-prop -> proportional, pher-rank -> rank."""
+    if replay == "her":
+        return UniformPrioritizer(capacity)
+    if replay == "pher-prop":
+        return ProportionalPrioritizer(capacity, alpha=alpha, eps=eps)
+    if replay == "pher-rank":
+        return RankPrioritizer(capacity, alpha=alpha, eps=eps, sort_every=sort_every)
+    raise ReplayError(f"unknown replay {replay!r}; choose one of her, pher-rank, pher-prop")

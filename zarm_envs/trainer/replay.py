@@ -1,0 +1,158 @@
+"""Episode ring buffer of goal-env dict observations, and HER relabelling at sampling time.
+
+Storage is by whole episodes of fixed length T: ``obs`` and ``ag`` hold T + 1 entries (the last one is the
+observation after the final step), ``g`` and ``actions`` hold T. Transition (slot e, step t) has the flat
+index ``e * T + t``; the prioritizers work on these indices. Time-limit ends are never terminal: every
+stored transition bootstraps, so no ``done`` is stored at all.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any, Callable
+
+import numpy as np
+
+from zarm_envs.trainer.errors import ReplayError
+
+RewardFn = Callable[[np.ndarray, np.ndarray], np.ndarray]
+
+
+@dataclass
+class Batch:
+    """One sampled, relabelled mini-batch (raw, un-normalised values)."""
+
+    obs: np.ndarray
+    next_obs: np.ndarray
+    goal: np.ndarray
+    action: np.ndarray
+    reward: np.ndarray
+    indices: np.ndarray
+    """Flat transition indices the batch came from (for priority write-back)."""
+    relabelled: np.ndarray
+    """True where the goal was replaced by an achieved goal."""
+    future_t: np.ndarray
+    """Index into the episode's achieved goals that supplied the goal (-1 where not relabelled)."""
+
+
+class EpisodeReplay:
+    """Ring buffer of fixed-length episodes.
+
+    Args:
+        capacity: Capacity in transitions; rounded down to whole episodes (at least one).
+        horizon: Episode length T.
+        obs_dim: Size of ``observation``.
+        goal_dim: Size of ``achieved_goal`` / ``desired_goal``.
+        action_dim: Size of the action.
+    """
+
+    def __init__(self, capacity: int, horizon: int, obs_dim: int, goal_dim: int, action_dim: int) -> None:
+        if horizon < 1:
+            raise ReplayError(f"episode length must be >= 1, got {horizon}")
+        self.horizon = int(horizon)
+        self.n_slots = max(1, int(capacity) // self.horizon)
+        self.capacity = self.n_slots * self.horizon
+        T, E = self.horizon, self.n_slots
+        self.obs = np.zeros((E, T + 1, obs_dim), dtype=np.float32)
+        self.ag = np.zeros((E, T + 1, goal_dim), dtype=np.float32)
+        self.g = np.zeros((E, T, goal_dim), dtype=np.float32)
+        self.actions = np.zeros((E, T, action_dim), dtype=np.float32)
+        self.next_slot = 0
+        self.n_episodes = 0
+        """Filled slots (<= n_slots)."""
+        self.episodes_added = 0
+
+    def store_episode(self, obs: np.ndarray, ag: np.ndarray, g: np.ndarray, actions: np.ndarray) -> np.ndarray:
+        """Write one episode into the next slot (overwriting the oldest when full).
+
+        Args:
+            obs: (T + 1, obs_dim) observations.
+            ag: (T + 1, goal_dim) achieved goals.
+            g: (T, goal_dim) desired goals.
+            actions: (T, action_dim) actions.
+
+        Returns:
+            The T flat transition indices written.
+        """
+        T = self.horizon
+        expected = {"obs": (T + 1, self.obs.shape[2]), "ag": (T + 1, self.ag.shape[2]),
+                    "g": (T, self.g.shape[2]), "actions": (T, self.actions.shape[2])}
+        for name, value in (("obs", obs), ("ag", ag), ("g", g), ("actions", actions)):
+            if np.shape(value) != expected[name]:
+                raise ReplayError(f"episode {name} has shape {np.shape(value)}, expected {expected[name]}")
+        slot = self.next_slot
+        self.obs[slot], self.ag[slot], self.g[slot], self.actions[slot] = obs, ag, g, actions
+        self.next_slot = (slot + 1) % self.n_slots
+        self.n_episodes = min(self.n_episodes + 1, self.n_slots)
+        self.episodes_added += 1
+        return slot * T + np.arange(T, dtype=np.int64)
+
+    @property
+    def n_transitions(self) -> int:
+        """Filled transitions."""
+        return self.n_episodes * self.horizon
+
+    def state_dict(self) -> dict[str, Any]:
+        """The filled part of the buffer and the ring position."""
+        n = self.n_episodes
+        return {"obs": self.obs[:n].copy(), "ag": self.ag[:n].copy(), "g": self.g[:n].copy(),
+                "actions": self.actions[:n].copy(), "next_slot": self.next_slot, "n_episodes": n,
+                "episodes_added": self.episodes_added}
+
+    def load_state_dict(self, state: dict[str, Any]) -> None:
+        """Restore from ``state_dict()`` (the capacity must be at least the stored episodes)."""
+        n = int(state["n_episodes"])
+        if n > self.n_slots:
+            raise ReplayError(f"checkpoint holds {n} episodes but this buffer has {self.n_slots} slots")
+        self.obs[:n], self.ag[:n], self.g[:n], self.actions[:n] = (
+            state["obs"], state["ag"], state["g"], state["actions"])
+        self.next_slot = int(state["next_slot"])
+        self.n_episodes = n
+        self.episodes_added = int(state["episodes_added"])
+
+
+class HerSampler:
+    """Builds relabelled batches from chosen transitions.
+
+    Args:
+        replay: The episode buffer.
+        reward_fn: Batched ``compute_reward(achieved_goal, desired_goal)`` of the env.
+        strategy: ``future`` (goal = achieved goal at a step in t+1..T, the next one included), ``final``
+            (step T) or ``episode`` (any step in 1..T).
+        k: Relabel ratio; a sample is relabelled with probability ``1 - 1 / (1 + k)``.
+    """
+
+    def __init__(self, replay: EpisodeReplay, reward_fn: RewardFn, strategy: str = "future", k: float = 4.0) -> None:
+        if strategy not in ("future", "final", "episode"):
+            raise ReplayError(f"unknown HER strategy {strategy!r}; choose one of future, final, episode")
+        if k < 0:
+            raise ReplayError(f"HER k must be >= 0, got {k}")
+        self.replay = replay
+        self.reward_fn = reward_fn
+        self.strategy = strategy
+        self.relabel_prob = 1.0 - 1.0 / (1.0 + k)
+
+    def goal_steps(self, t: np.ndarray, rng: np.random.Generator) -> np.ndarray:
+        """For transitions at steps ``t``, the step in [1, T] whose achieved goal becomes the new goal."""
+        T = self.replay.horizon
+        if self.strategy == "future":
+            # ag[t + 1] is the goal achieved by this very transition: including it gives every batch some
+            # reward-0 samples, which is what lets the critic learn from the start.
+            return rng.integers(t + 1, T + 1)
+        if self.strategy == "final":
+            return np.full_like(t, T)
+        return rng.integers(1, T + 1, size=t.shape)
+
+    def batch(self, indices: np.ndarray, rng: np.random.Generator) -> Batch:
+        """Relabel and assemble the transitions ``indices`` (flat); rewards recomputed in one batched call."""
+        indices = np.asarray(indices, dtype=np.int64)
+        rp = self.replay
+        ep, t = np.divmod(indices, rp.horizon)
+        goal = rp.g[ep, t].copy()
+        relabel = rng.random(indices.shape) < self.relabel_prob
+        future_t = np.where(relabel, self.goal_steps(t, rng), -1)
+        goal[relabel] = rp.ag[ep[relabel], future_t[relabel]]
+        next_ag = rp.ag[ep, t + 1]
+        reward = np.asarray(self.reward_fn(next_ag, goal), dtype=np.float32).reshape(-1)
+        return Batch(obs=rp.obs[ep, t], next_obs=rp.obs[ep, t + 1], goal=goal, action=rp.actions[ep, t],
+                     reward=reward, indices=indices, relabelled=relabel, future_t=future_t)
