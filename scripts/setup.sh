@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Set-up on a fresh machine: Debian EGL libraries for headless rendering, a virtual environment in
-# .venv with the package (non-editable) and its test and media extras. Safe to run again.
+# .venv with the package (non-editable) and its test, media and calibration extras. Safe to run again.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -17,4 +17,4 @@ fi
 PYTHON="${PYTHON:-python3}"
 [ -x .venv/bin/python ] || "$PYTHON" -m venv .venv
 .venv/bin/python -m pip install -q --upgrade pip
-.venv/bin/python -m pip install -q ".[test,media]"
+.venv/bin/python -m pip install -q ".[test,media,calibration]"
