@@ -20,6 +20,7 @@ from collections.abc import Sequence
 import cv2
 import numpy as np
 
+from calibration.errors import SolverError
 from calibration.transforms import invert, make_T, mean_transform
 
 HAND_EYE_METHODS: dict[str, int] = {
@@ -56,6 +57,8 @@ def closed_form(
             [T[:3, :3] for T in T_camera_target], [T[:3, 3].reshape(3, 1) for T in T_camera_target],
             method=HAND_EYE_METHODS[method])
         T_base_camera = make_T(R, t)
+        if not np.all(np.isfinite(T_base_camera)):
+            raise SolverError(f"closed form {method} returned non-finite values")
         T_flange_target = mean_transform(
             [T_fb @ T_base_camera @ T_ct for T_fb, T_ct in zip(T_flange_base, T_camera_target)])
         return T_base_camera, T_flange_target
@@ -64,5 +67,8 @@ def closed_form(
             [T[:3, :3] for T in T_camera_target], [T[:3, 3].reshape(3, 1) for T in T_camera_target],
             [T[:3, :3] for T in T_base_flange], [T[:3, 3].reshape(3, 1) for T in T_base_flange],
             method=ROBOT_WORLD_METHODS[method])
+        if not (np.all(np.isfinite(R_cb)) and np.all(np.isfinite(t_cb)) and np.all(np.isfinite(R_tf))
+                and np.all(np.isfinite(t_tf))):
+            raise SolverError(f"closed form {method} returned non-finite values")
         return invert(make_T(R_cb, t_cb)), invert(make_T(R_tf, t_tf))
     raise ValueError(f"unknown closed-form method {method!r}; available: {', '.join(ALL_METHODS)}")

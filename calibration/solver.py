@@ -270,13 +270,13 @@ def fit(views: Sequence[View], camera: CameraIntrinsics, options: FitOptions | N
     for method in dict.fromkeys((*options.initial_methods, *options.spread_methods)):
         try:
             T_bc0, T_ft0 = closed_form(method, T_bf, T_ct)
-        except cv2.error as exc:
-            warnings.append(f"closed form {method} failed: {exc.err}")
+        except (cv2.error, SolverError, np.linalg.LinAlgError) as exc:
+            warnings.append(f"closed form {method} failed: {getattr(exc, 'err', None) or exc}")
             continue
         if np.all(np.isfinite(T_bc0)) and np.all(np.isfinite(T_ft0)):
             candidates[method] = (T_bc0, T_ft0)
-    if not candidates:
-        raise SolverError("every closed-form initial guess failed")
+    if not candidates:  # degenerate motion: start from the first view with the target on the flange origin
+        candidates["FIRST_VIEW"] = (T_bf[0] @ invert(T_ct[0]), np.eye(4))
     spread_mm, spread_deg = _spread([candidates[m][0] for m in options.spread_methods if m in candidates])
     starts = [m for m in options.initial_methods if m in candidates] or list(candidates)
     initial = min(starts, key=lambda m: _reprojection_cost(problem, *candidates[m], options.f_scale_px))
