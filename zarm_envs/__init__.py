@@ -31,4 +31,15 @@ for _name, _task in _FETCH_TASKS.items():
         )
         ENV_IDS.append(_id)
 
+for _name, _task in _FETCH_TASKS.items():
+    for _suffix, _reward in (("", "sparse"), ("Dense", "dense")):
+        _id = f"ZArm{_name}{_suffix}-v0"
+        _register(
+            id=_id,
+            entry_point="zarm_envs.envs.zarm:ZArmEnv",
+            kwargs={"task": _task, "reward_type": _reward},
+            max_episode_steps=MAX_EPISODE_STEPS,
+        )
+        ENV_IDS.append(_id)
+
 __all__ = ["ENV_IDS", "MAX_EPISODE_STEPS", "__version__"]

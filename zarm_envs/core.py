@@ -79,6 +79,10 @@ class Robot(ABC):
         """Robot-specific entries of the step's `info` (none by default)."""
         return {}
 
+    def simulate(self, model: mujoco.MjModel, data: mujoco.MjData, n_substeps: int) -> None:
+        """Advance the physics by one control step (a robot may stream set-points within it)."""
+        mujoco.mj_step(model, data, nstep=n_substeps)
+
 
 class Task(ABC):
     """A goal task: its scene objects, start and goal sampling, achieved goal, reward and success."""
@@ -263,7 +267,7 @@ class RobotTaskEnv(gym.Env, EzPickle):
 
     # ----------------------------------------------------------------- internals
     def _physics_step(self) -> None:
-        mujoco.mj_step(self.model, self.data, nstep=self.n_substeps)
+        self.robot.simulate(self.model, self.data, self.n_substeps)
         if self.data.warning.number.any():
             self._check_warnings("during a step")
 

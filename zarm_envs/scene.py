@@ -63,6 +63,7 @@ class TabletopScene:
         self.root = mjcf.from_path(str(asset_path("scenes/tabletop.xml")))
         self.root.find("body", "table").pos = table.center
         self.root.find("geom", "table_top").size = table.half_size
+        self.root.find("geom", "floor").pos = (0.0, 0.0, table.center[2] - table.half_size[2])
 
     def attach(
         self,

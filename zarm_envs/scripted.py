@@ -14,9 +14,9 @@ _CUBE_HALF = 0.025
 _CLEARANCE = 0.06
 
 
-def _move(grip: np.ndarray, target: np.ndarray, gripper: float) -> np.ndarray:
+def _move(grip: np.ndarray, target: np.ndarray, gripper: float, speed: float = 1.0) -> np.ndarray:
     action = np.empty(4, dtype=np.float32)
-    action[:3] = np.clip((target - grip) * _GAIN, -1.0, 1.0)
+    action[:3] = np.clip((target - grip) * _GAIN, -speed, speed)
     action[3] = gripper
     return action
 
@@ -43,7 +43,7 @@ def push_action(obs: dict[str, np.ndarray]) -> np.ndarray:
     aligned = along < -0.03 and np.linalg.norm(lateral) < 0.012
     if aligned and grip[2] < cube[2] + 0.02:
         # Push along the line through the cube centre, slowing down as the cube nears the goal.
-        step = float(np.clip(0.4 * distance, 0.004, 0.02))
+        step = float(np.clip(0.4 * distance, 0.004, 0.012))
         target_xy = grip[:2] + u * step - lateral
         return _move(grip, np.array([*target_xy, low_z]), 0.0)
     if np.linalg.norm(grip[:2] - behind) < 0.015:
@@ -59,9 +59,11 @@ def pick_and_place_action(obs: dict[str, np.ndarray]) -> np.ndarray:
     grip, cube, fingers, goal = o[0:3], o[3:6], o[9:11], obs["desired_goal"]
     rel = cube - grip
     width = fingers.sum()
-    near = np.linalg.norm(rel) < 0.012
-    if near and width < 2 * _CUBE_HALF:
-        return _move(grip, goal, -1.0)  # holding: carry to the goal
+    near = np.linalg.norm(rel[:2]) < 0.01 and abs(rel[2]) < 0.008
+    # Closed on the cube: the finger travel (0 = shut) stops at or below the cube's width.
+    closed = width < 2 * _CUBE_HALF + 0.004 and np.abs(o[23:25]).max() < 0.001
+    if closed and np.linalg.norm(rel) < 0.03:
+        return _move(grip, goal, -1.0, speed=0.4)  # holding: carry to the goal, gently
     if near:
         return _move(grip, grip, -1.0)  # close on the cube
     if np.linalg.norm(rel[:2]) > 0.01:

@@ -14,15 +14,25 @@
     <default class="zarm_s622">
       <material specular="0.5" shininess="0.25"/>
       <joint axis="0 0 1"/>
-      <!-- Stiff position servos (the real arm is position controlled). Joint damping (integrated
-           implicitly) makes them near-critically damped with the armature and link inertia. -->
+      <!-- Stiff joint servos, as on a position-controlled arm: a position actuator (kp) and a velocity
+           actuator (kv) per joint, commanded with the target position and the target velocity
+           (PD with velocity feed-forward; the velocity actuators need their own default classes,
+           since MuJoCo keeps one actuator default per class). kv is near-critical for the armature plus the link inertia.
+           A joint damper would do the same at rest, but it brakes every commanded motion, and MuJoCo's
+           constraint solver then sees a braking arm and lets fast contacts pass (see README). -->
       <default class="size_large">
-        <joint armature="0.2" damping="120" frictionloss="0"/>
-        <position kp="15000" forcerange="-300 300"/>
+        <joint armature="0.2" damping="1"/>
+        <position kp="40000"/>
+        <default class="size_large_velocity">
+          <velocity kv="300"/>
+        </default>
       </default>
       <default class="size_small">
-        <joint armature="0.05" damping="30" frictionloss="0"/>
-        <position kp="4000" forcerange="-80 80"/>
+        <joint armature="0.05" damping="0.2"/>
+        <position kp="8000"/>
+        <default class="size_small_velocity">
+          <velocity kv="45"/>
+        </default>
       </default>
       <default class="visual">
         <geom type="mesh" contype="0" conaffinity="0" group="2"/>
@@ -51,37 +61,37 @@
     <body name="base" childclass="zarm_s622">
       <inertial pos="0 0 0.035645" mass="0.78" fullinertia="0.0013144 0.0013144 0.001781 0 0 0"/>
       <geom class="visual" mesh="base" material="grey"/>
-      <geom class="collision" type="cylinder" size="0.075 0.04" pos="0 0 0.04"/>
+      <geom name="base_collision" class="collision" type="cylinder" size="0.075 0.035" pos="0 0 0.035"/>
       <body name="shoulder" gravcomp="1">
         <inertial pos="0 0 0.13649" mass="2.12" fullinertia="0.0045731 0.0041768 0.004501 0 0 0"/>
         <joint name="joint1" class="size_large" range="-3.0543 3.0543"/>
         <geom class="visual" mesh="shoulder" material="white"/>
-        <geom class="collision" size="0.06 0.03" pos="0 0 0.14" quat="1 1 0 0"/>
+        <geom name="shoulder_collision" class="collision" size="0.06 0.03" pos="0 0 0.14" quat="1 1 0 0"/>
         <body name="upper_arm" pos="0 0 0.14" quat="1 1 0 0" gravcomp="1">
           <inertial pos="-0.1406 0 0.088103" mass="4.81" fullinertia="0.005274 0.057971 0.058304 0 -0.0013231 0"/>
           <joint name="joint2" class="size_large" range="-4.6251 1.4835"/>
           <geom class="visual" mesh="upper_arm" material="white"/>
-          <geom class="collision" size="0.048 0.14" pos="-0.14 0 0.09" quat="1 0 1 0"/>
+          <geom name="upper_arm_collision" class="collision" size="0.048 0.14" pos="-0.14 0 0.09" quat="1 0 1 0"/>
           <body name="forearm" pos="-0.28 0 0" gravcomp="1">
             <inertial pos="-0.12397 0 0.015" mass="2.23" fullinertia="0.0013246 0.017893 0.018001 0 0 0"/>
             <joint name="joint3" class="size_large" range="-2.8274 2.8274"/>
             <geom class="visual" mesh="forearm" material="white"/>
-            <geom class="collision" size="0.038 0.105" pos="-0.135 0 0.015" quat="1 0 1 0"/>
+            <geom name="forearm_collision" class="collision" size="0.038 0.105" pos="-0.135 0 0.015" quat="1 0 1 0"/>
             <body name="wrist1" pos="-0.24 0 0" gravcomp="1">
               <inertial pos="0 0 0.090791" mass="1.6" fullinertia="0.0021289 0.001841 0.0016375 0 0 0"/>
               <joint name="joint4" class="size_small" range="-4.6251 1.4835"/>
               <geom class="visual" mesh="wrist1" material="grey"/>
-              <geom class="collision" size="0.042 0.03" pos="0 0 0.102" quat="1 1 0 0"/>
+              <geom name="wrist1_collision" class="collision" size="0.042 0.03" pos="0 0 0.102" quat="1 1 0 0"/>
               <body name="wrist2" pos="0 0 0.102" quat="1 1 0 0" gravcomp="1">
                 <inertial pos="0 0 0.092926" mass="1.6" fullinertia="0.0020224 0.0017218 0.0016535 0 0 0"/>
                 <joint name="joint5" class="size_small" range="-3.0543 3.0543"/>
                 <geom class="visual" mesh="wrist2" material="grey"/>
-                <geom class="collision" size="0.042 0.03" pos="0 0 0.102" quat="1 1 0 0"/>
+                <geom name="wrist2_collision" class="collision" size="0.042 0.03" pos="0 0 0.102" quat="1 1 0 0"/>
                 <body name="wrist3" pos="0 0 0.102" quat="1 -1 0 0" gravcomp="1">
                   <inertial pos="0 0 0.071043" mass="0.54" fullinertia="0.00031189 0.00031189 0.00037009 0 0 0"/>
                   <joint name="joint6" class="size_small" range="-3.0543 3.0543"/>
                   <geom class="visual" mesh="wrist3" material="black"/>
-                  <geom class="collision" size="0.038 0.022" pos="0 0 0.066"/>
+                  <geom name="wrist3_collision" class="collision" size="0.038 0.022" pos="0 0 0.066"/>
                   <site name="attachment_site" pos="0 0 0.1"/>
                 </body>
               </body>
@@ -99,9 +109,15 @@
     <position class="size_small" name="actuator4" joint="joint4" ctrlrange="-4.6251 1.4835"/>
     <position class="size_small" name="actuator5" joint="joint5" ctrlrange="-3.0543 3.0543"/>
     <position class="size_small" name="actuator6" joint="joint6" ctrlrange="-3.0543 3.0543"/>
+    <velocity class="size_large_velocity" name="velocity1" joint="joint1" ctrlrange="-3.15 3.15"/>
+    <velocity class="size_large_velocity" name="velocity2" joint="joint2" ctrlrange="-3.15 3.15"/>
+    <velocity class="size_large_velocity" name="velocity3" joint="joint3" ctrlrange="-3.15 3.15"/>
+    <velocity class="size_small_velocity" name="velocity4" joint="joint4" ctrlrange="-3.2 3.2"/>
+    <velocity class="size_small_velocity" name="velocity5" joint="joint5" ctrlrange="-3.2 3.2"/>
+    <velocity class="size_small_velocity" name="velocity6" joint="joint6" ctrlrange="-3.2 3.2"/>
   </actuator>
 
   <keyframe>
-    <key name="home" qpos="0 -1.5708 1.5708 -1.5708 -1.5708 0" ctrl="0 -1.5708 1.5708 -1.5708 -1.5708 0"/>
+    <key name="home" qpos="0 -1.5708 1.5708 -1.5708 -1.5708 0" ctrl="0 -1.5708 1.5708 -1.5708 -1.5708 0 0 0 0 0 0 0"/>
   </keyframe>
 </mujoco>

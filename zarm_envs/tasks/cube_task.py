@@ -42,9 +42,12 @@ class CubeTask(Task):
         target_range: float = 0.15,
         min_distance: float = 0.1,
         distance_threshold: float = 0.05,
+        max_air_height: float | None = None,
     ) -> None:
         super().__init__(reward_type, distance_threshold)
         self.obj_range, self.target_range, self.min_distance = obj_range, target_range, min_distance
+        if max_air_height is not None:
+            self.max_air_height = max_air_height
         self.rest_height = np.nan
 
     @property

@@ -1,0 +1,170 @@
+"""Cartesian control of an arm's TCP through mink differential inverse kinematics (QP solver "daqp").
+
+One `solve` call turns a TCP target pose into joint positions: it seeds mink from the commanded joints,
+iterates solve_ik + integrate until the TCP is within `tolerance` of the target (at most
+`max_iterations`), and respects joint limits with a margin, the joint speeds over one control step, and
+a minimum distance between chosen geoms (gripper, wrist) and obstacles (the table).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import NamedTuple
+
+import mink
+import mujoco
+import numpy as np
+
+
+@dataclass(frozen=True)
+class IKSettings:
+    """Settings of `CartesianController`.
+
+    Attributes:
+        tolerance: stop iterating once the TCP position error is below this [m].
+        max_iterations: cap on solve_ik iterations per control step.
+        joint_margin: distance kept from every joint limit [rad].
+        posture_cost: weight of the task that pulls the joints towards the posture (keep <= 1e-3: more
+            fights the frame task near the workspace edge).
+        orientation_cost: weight of the TCP orientation relative to its position (1 = equal).
+        collision_distance: minimum distance kept between the guarded geoms and the obstacles [m].
+        collision_detection_distance: distance [m] below which a guarded pair enters the QP.
+        damping: Levenberg-Marquardt damping of the QP.
+    """
+
+    tolerance: float = 1e-3
+    max_iterations: int = 10
+    joint_margin: float = 0.05
+    posture_cost: float = 1e-3
+    orientation_cost: float = 1.0
+    collision_distance: float = 0.003
+    collision_detection_distance: float = 0.03
+    damping: float = 1e-4
+
+
+class IKResult(NamedTuple):
+    """The joint positions that reach the target, and how well they do."""
+
+    q: np.ndarray
+    """Arm joint positions [rad]."""
+    position_error: float
+    """Distance between the TCP at `q` and the target [m]."""
+    iterations: int
+
+
+class CartesianController:
+    """Differential IK of one TCP site with mink.
+
+    Args:
+        model: a kinematic model of the robot (and its obstacles); only its kinematics are used.
+        tcp_site: name of the controlled site.
+        arm_joints: names of the joints the controller drives, in the order of `q`.
+        max_joint_speeds: speed limit of each arm joint [rad/s].
+        control_dt: duration of one control step [s]; the speed limits bound the motion per step.
+        posture: arm joint positions the posture task pulls towards [rad].
+        guarded_geoms: geoms kept away from `obstacle_geoms` (names).
+        obstacle_geoms: names of the obstacle geoms.
+        settings: tolerances and weights.
+    """
+
+    def __init__(
+        self,
+        model: mujoco.MjModel,
+        tcp_site: str,
+        arm_joints: Sequence[str],
+        max_joint_speeds: Sequence[float],
+        control_dt: float,
+        posture: Sequence[float],
+        guarded_geoms: Sequence[str] = (),
+        obstacle_geoms: Sequence[str] = (),
+        settings: IKSettings = IKSettings(),
+    ) -> None:
+        if len(max_joint_speeds) != len(arm_joints) or len(posture) != len(arm_joints):
+            raise ValueError(
+                f"arm_joints ({len(arm_joints)}), max_joint_speeds ({len(max_joint_speeds)}) and posture "
+                f"({len(posture)}) must have the same length"
+            )
+        self.model, self.settings, self.control_dt = model, settings, control_dt
+        self.configuration = mink.Configuration(model)
+        self._qadr = np.array([model.jnt_qposadr[model.joint(j).id] for j in arm_joints])
+        self._tcp = model.site(tcp_site).id
+        self._max_step = np.asarray(max_joint_speeds, dtype=np.float64) * control_dt
+
+        self.frame_task = mink.FrameTask(
+            tcp_site, "site", position_cost=1.0, orientation_cost=settings.orientation_cost, lm_damping=1.0
+        )
+        self.posture_task = mink.PostureTask(model, cost=settings.posture_cost)
+        q_posture = model.qpos0.copy()
+        q_posture[self._qadr] = posture
+        self.posture_task.set_target(q_posture)
+        self.tasks = [self.frame_task, self.posture_task]
+
+        self.limits: list[mink.Limit] = [
+            mink.ConfigurationLimit(model, gain=0.95, min_distance_from_limits=settings.joint_margin),
+            mink.VelocityLimit(model, dict(zip(arm_joints, max_joint_speeds))),
+        ]
+        if guarded_geoms and obstacle_geoms:
+            self.limits.append(
+                mink.CollisionAvoidanceLimit(
+                    model,
+                    geom_pairs=[(list(guarded_geoms), list(obstacle_geoms))],
+                    minimum_distance_from_collisions=settings.collision_distance,
+                    collision_detection_distance=settings.collision_detection_distance,
+                )
+            )
+        self._q = model.qpos0.copy()
+
+    def tcp_position(self, q: np.ndarray) -> np.ndarray:
+        """TCP position [m] at arm joint positions `q` (forward kinematics)."""
+        self._q[self._qadr] = q
+        self.configuration.update(self._q)
+        return self.configuration.data.site_xpos[self._tcp].copy()
+
+    def solve(
+        self,
+        q_seed: np.ndarray,
+        target_pos: np.ndarray,
+        target_quat: np.ndarray,
+        max_iterations: int | None = None,
+        limit_speed: bool = False,
+        tolerance: float | None = None,
+    ) -> IKResult:
+        """Joint positions that bring the TCP to (`target_pos` [m], `target_quat` wxyz).
+
+        Args:
+            q_seed: the commanded arm joint positions the search starts from [rad].
+            target_pos: TCP target position [m, model frame].
+            target_quat: TCP target orientation, unit quaternion (w, x, y, z).
+            max_iterations: overrides the settings' cap (e.g. for a start pose far from the seed).
+            limit_speed: clip the total joint motion to the joint speeds over one control step.
+            tolerance: overrides the settings' tolerance [m].
+        """
+        s = self.settings
+        self._q[self._qadr] = q_seed
+        self.configuration.update(self._q)
+        self.frame_task.set_target(
+            mink.SE3.from_rotation_and_translation(mink.SO3(np.asarray(target_quat, float)), target_pos)
+        )
+        data = self.configuration.data
+        error = float(np.linalg.norm(data.site_xpos[self._tcp] - target_pos))
+        iterations = 0
+        cap = s.max_iterations if max_iterations is None else max_iterations
+        tol = s.tolerance if tolerance is None else tolerance
+        while error >= tol and iterations < cap:
+            try:
+                velocity = mink.solve_ik(
+                    self.configuration, self.tasks, self.control_dt, "daqp", damping=s.damping, limits=self.limits
+                )
+            except mink.NoSolutionFound:  # infeasible limits (e.g. seeded in contact): keep the best so far
+                break
+            self.configuration.integrate_inplace(velocity, self.control_dt)
+            iterations += 1
+            error = float(np.linalg.norm(data.site_xpos[self._tcp] - target_pos))
+        q = self.configuration.q[self._qadr].copy()
+        if limit_speed:
+            step = q - q_seed
+            if np.any(np.abs(step) > self._max_step):
+                q = q_seed + np.clip(step, -self._max_step, self._max_step)
+                error = float(np.linalg.norm(self.tcp_position(q) - target_pos))
+        return IKResult(q=q, position_error=error, iterations=iterations)
