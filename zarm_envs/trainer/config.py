@@ -84,6 +84,10 @@ class TrainConfig:
     """Normaliser: standard deviations below this are raised to it."""
     norm_clip: float = 5.0
     """Normaliser: normalised inputs are clipped to +-norm_clip."""
+    stop_success: float = 0.0
+    """Stop early once the test success has been >= this for stop_patience consecutive epochs (0 = never)."""
+    stop_patience: int = 2
+    """Consecutive epochs at >= stop_success before stopping early."""
     device: str = "cpu"
     """torch device: cpu, cuda or cuda:N."""
     torch_threads: int = 1
@@ -119,7 +123,7 @@ class TrainConfig:
         if self.her_strategy not in GOAL_STRATEGIES:
             raise ConfigError(f"unknown her_strategy {self.her_strategy!r}; choose one of {', '.join(GOAL_STRATEGIES)}")
         positive = ("epochs", "cycles_per_epoch", "episodes_per_cycle", "batch_size", "buffer_size",
-                    "td3_policy_delay", "rank_sort_every", "torch_threads")
+                    "td3_policy_delay", "rank_sort_every", "torch_threads", "stop_patience")
         for name in positive:
             if getattr(self, name) < 1:
                 raise ConfigError(f"{name} must be >= 1, got {getattr(self, name)}")

@@ -335,11 +335,21 @@ def train(cfg: TrainConfig, resume_payload: dict[str, Any] | None = None,
                 logger.log_epoch(p.history, title)
                 _say(bar, f"epoch {row['epoch']}: test success {row['test_success']:.2f}, "
                           f"{row['env_steps']} env steps, {row['updates']} updates, {row['epoch_s']:.1f} s")
+                if converged(cfg, p.history):
+                    _say(bar, f"test success >= {cfg.stop_success} for {cfg.stop_patience} epochs: stopping")
+                    break
         return RunResult(run_dir, p.history, interrupted=False)
     finally:
         if bar is not None:
             bar.close()
         logger.close()
+
+
+def converged(cfg: TrainConfig, history: list[dict[str, Any]]) -> bool:
+    """True when early stopping is on and the last stop_patience test successes are all >= stop_success."""
+    last = history[-cfg.stop_patience:]
+    return cfg.stop_success > 0 and len(last) == cfg.stop_patience and \
+        all(row["test_success"] >= cfg.stop_success for row in last)
 
 
 def _progress_bar(cfg: TrainConfig, p: Progress):

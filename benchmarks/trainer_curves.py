@@ -1,0 +1,148 @@
+"""Learning curves, uniform HER vs PHER (rank), and epochs to convergence under a declared criterion.
+
+Runs every (env, algo, replay, seed) job round-robin one epoch at a time (each job resumes from its own
+checkpoint), so a run cut short by --time-budget-s leaves every job at the same epoch (within one) and the
+comparison is matched at any stopping point. One process, one torch thread: it never uses more than one core.
+
+Convergence criterion (declared before running): for each (env, algo, replay), take the mean test success
+over seeds per epoch (each epoch's test success is over --test-episodes deterministic episodes, 20 by
+default), smooth it with a trailing 5-epoch moving average, and report the first epoch at which the
+smoothed curve is >= 0.9 (and >= 0.95) and stays there for every later epoch measured. The raw first
+crossing (unsmoothed seed mean) is reported too. A run that stopped before that is "not reached by epoch N".
+
+    python benchmarks/trainer_curves.py --envs zarm_envs/FetchPush-v0 --algos ddpg td3 --seeds 0 1 --epochs 100
+    python benchmarks/trainer_curves.py --envs zarm_envs/FetchPickAndPlace-v0 --algos td3 --seeds 0 1 --epochs 150
+    python benchmarks/trainer_curves.py --summarize out/curves      # criterion table from the CSV only
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import os
+import sys
+import time
+from collections import defaultdict
+from pathlib import Path
+
+os.environ.setdefault("MUJOCO_GL", "egl")
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))  # this checkout's zarm_envs, not an installed one
+
+THRESHOLDS = (0.9, 0.95)
+SMOOTH = 5
+
+
+def epochs_to(curve: list[float], threshold: float, smooth: int) -> int | None:
+    """First 1-based epoch whose trailing moving average is >= threshold and stays so; None if never."""
+    if smooth > 1:
+        curve = [sum(curve[max(0, i - smooth + 1): i + 1]) / (i + 1 - max(0, i - smooth + 1)) for i in range(len(curve))]
+    first = None
+    for i, value in enumerate(curve):
+        if value >= threshold:
+            first = i + 1 if first is None else first
+        else:
+            first = None
+    return first
+
+
+def summarize(rows: list[dict]) -> list[dict]:
+    """One line per (env, algo, replay): seeds, epochs measured, epochs to each threshold."""
+    groups: dict[tuple, dict[int, dict[int, float]]] = defaultdict(lambda: defaultdict(dict))
+    for r in rows:
+        groups[(r["env"], r["algo"], r["replay"])][int(r["seed"])][int(r["epoch"])] = float(r["test_success"])
+    out = []
+    for (env, algo, replay), by_seed in sorted(groups.items()):
+        n_epochs = min(len(v) for v in by_seed.values())
+        mean = [sum(by_seed[s][e] for s in by_seed) / len(by_seed) for e in range(1, n_epochs + 1)]
+        line = {"env": env, "algo": algo, "replay": replay, "seeds": len(by_seed), "epochs_measured": n_epochs,
+                "final_mean_success": round(mean[-1], 3) if mean else float("nan"),
+                "best_smoothed": round(max(sum(mean[max(0, i - SMOOTH + 1): i + 1]) / (i + 1 - max(0, i - SMOOTH + 1))
+                                           for i in range(n_epochs)), 3) if mean else float("nan")}
+        for th in THRESHOLDS:
+            smoothed = epochs_to(mean, th, SMOOTH)
+            raw = next((i + 1 for i, v in enumerate(mean) if v >= th), None)
+            line[f"epochs_to_{th}_ma{SMOOTH}_stays"] = smoothed if smoothed is not None else f">{n_epochs}"
+            line[f"first_raw_{th}"] = raw if raw is not None else f">{n_epochs}"
+        out.append(line)
+    return out
+
+
+def print_table(lines: list[dict]) -> None:
+    if not lines:
+        print("no rows")
+        return
+    keys = list(lines[0])
+    print("| " + " | ".join(keys) + " |")
+    print("|" + "---|" * len(keys))
+    for line in lines:
+        print("| " + " | ".join(str(line[k]) for k in keys) + " |")
+
+
+def read_rows(out: Path) -> list[dict]:
+    path = out / "curves.csv"
+    if not path.exists():
+        return []
+    with open(path) as f:
+        return list(csv.DictReader(f))
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--envs", nargs="+", default=["zarm_envs/FetchPush-v0"])
+    parser.add_argument("--algos", nargs="+", default=["ddpg", "td3"])
+    parser.add_argument("--replays", nargs="+", default=["her", "pher-rank"])
+    parser.add_argument("--seeds", nargs="+", type=int, default=[0, 1])
+    parser.add_argument("--epochs", type=int, default=100)
+    parser.add_argument("--test-episodes", type=int, default=20)
+    parser.add_argument("--time-budget-s", type=float, default=float("inf"), help="stop starting epochs after this")
+    parser.add_argument("--out", default="out/curves")
+    parser.add_argument("--summarize", metavar="OUT", default=None, help="only print the table for OUT/curves.csv")
+    args = parser.parse_args()
+    if args.summarize:
+        print_table(summarize(read_rows(Path(args.summarize))))
+        return
+
+    from zarm_envs.trainer import TrainConfig
+    from zarm_envs.trainer.loop import config_for_resume, train
+
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    jobs = [(env, algo, replay, seed) for env in args.envs for algo in args.algos for seed in args.seeds
+            for replay in args.replays]
+    csv_path = out / "curves.csv"
+    fields = ["env", "algo", "replay", "seed", "epoch", "test_success", "train_success", "env_steps", "updates",
+              "wall_s", "epoch_s"]
+    done = {(r["env"], r["algo"], r["replay"], int(r["seed"])): int(r["epoch"]) for r in read_rows(out)}
+    if not csv_path.exists():
+        with open(csv_path, "w", newline="") as f:
+            csv.DictWriter(f, fieldnames=fields).writeheader()
+    start = time.perf_counter()
+    for epoch in range(1, args.epochs + 1):
+        for env, algo, replay, seed in jobs:
+            if done.get((env, algo, replay, seed), 0) >= epoch:
+                continue
+            if time.perf_counter() - start > args.time_budget_s:
+                print(f"time budget reached before epoch {epoch} of {env} {algo} {replay} seed {seed}", flush=True)
+                print_table(summarize(read_rows(out)))
+                return
+            safe = "".join(c if c.isalnum() else "_" for c in env)
+            run_dir = out / f"{safe}_{algo}_{replay}_s{seed}"
+            if (run_dir / "checkpoint.pt").exists():
+                cfg, payload = config_for_resume(run_dir, {"epochs": epoch, "progress_bar": False})
+            else:
+                cfg = TrainConfig(env=env, algo=algo, replay=replay, seed=seed, epochs=epoch,
+                                  n_test_episodes=args.test_episodes, run_dir=str(run_dir), progress_bar=False,
+                                  tensorboard=False)
+                payload = None
+            row = train(cfg, resume_payload=payload).history[-1]
+            with open(csv_path, "a", newline="") as f:
+                csv.DictWriter(f, fieldnames=fields).writerow(
+                    {"env": env, "algo": algo, "replay": replay, "seed": seed,
+                     **{k: row[k] for k in fields[4:]}})
+            done[(env, algo, replay, seed)] = epoch
+            sys.stdout.flush()
+    print_table(summarize(read_rows(out)))
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,100 @@
+"""zarm-train / zarm-eval in subprocesses: outputs, resume, Ctrl-C, clear errors; torch stays optional."""
+
+import csv
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from zarm_envs.trainer import TrainConfig
+from zarm_envs.trainer.config import field_docs
+
+ROOT = Path(__file__).resolve().parents[2]
+SMALL = ["--env", "zarm_envs/FetchReach-v0", "--cycles-per-epoch", "2", "--updates-per-cycle", "5",
+         "--batch-size", "32", "--hidden", "32", "32", "--buffer-size", "2000", "--n-test-episodes", "2",
+         "--no-progress-bar"]
+
+
+def run(args, **kwargs):
+    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    return subprocess.run([sys.executable, *args], cwd=ROOT, env=env, capture_output=True, text=True,
+                          timeout=300, **kwargs)
+
+
+def train_cmd(*args):
+    return ["-m", "zarm_envs.trainer", *args]
+
+
+def eval_cmd(*args):
+    return ["-c", "import sys; from zarm_envs.trainer.cli import eval_main; sys.exit(eval_main(sys.argv[1:]))", *args]
+
+
+def test_train_writes_csv_curve_tensorboard_and_checkpoint_then_resumes_and_evaluates(tmp_path):
+    out = run(train_cmd(*SMALL, "--algo", "ddpg", "--replay", "her", "--epochs", "1", "--run-dir", str(tmp_path)))
+    assert out.returncode == 0, out.stderr
+    for name in ("progress.csv", "curve.png", "checkpoint.pt"):
+        assert (tmp_path / name).is_file(), name
+    assert any((tmp_path / "tb").iterdir())
+    out = run(train_cmd("--resume", str(tmp_path), "--epochs", "2", "--no-progress-bar"))
+    assert out.returncode == 0, out.stderr
+    assert "resuming" in out.stdout
+    rows = list(csv.DictReader(open(tmp_path / "progress.csv")))
+    assert [r["epoch"] for r in rows] == ["1", "2"]
+    assert [r["env_steps"] for r in rows] == ["100", "200"]
+    for key in ("updates", "wall_s", "test_success", "SPS", "losses/qf1_loss"):
+        assert key in rows[0]
+    gif = tmp_path / "episodes.gif"
+    out = run(eval_cmd(str(tmp_path / "checkpoint.pt"), "--episodes", "3", "--gif", str(gif), "--gif-episodes", "1"))
+    assert out.returncode == 0, out.stderr
+    assert "success" in out.stdout and "over 3 episodes" in out.stdout
+    assert gif.stat().st_size > 1000
+
+
+def test_ctrl_c_saves_a_checkpoint_and_exits_130(tmp_path):
+    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    args = [sys.executable, "-m", "zarm_envs.trainer", *SMALL, "--epochs", "1000", "--run-dir", str(tmp_path)]
+    proc = subprocess.Popen(args, cwd=ROOT, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    deadline = time.time() + 120
+    while not (tmp_path / "progress.csv").exists() and time.time() < deadline:
+        time.sleep(0.2)
+    proc.send_signal(signal.SIGINT)
+    stdout, stderr = proc.communicate(timeout=120)
+    assert proc.returncode == 130, stderr
+    assert "checkpoint saved" in stdout
+    assert (tmp_path / "checkpoint.pt").is_file()
+
+
+@pytest.mark.parametrize("args, message", [
+    (["--algo", "ppo"], "unknown algo 'ppo'; choose one of ddpg, td3, sac"),
+    (["--replay", "per"], "unknown replay 'per'; choose one of her, pher-rank, pher-prop"),
+    (["--env", "NoSuchEnv-v9"], "unknown env id 'NoSuchEnv-v9'"),
+    (["--env", "no_such_module:Foo-v0"], "cannot import module 'no_such_module'"),
+    (["--resume", "/nonexistent/run"], "no checkpoint at"),
+])
+def test_bad_arguments_name_the_value(tmp_path, args, message):
+    out = run(train_cmd(*SMALL, "--epochs", "1", "--run-dir", str(tmp_path), *args))
+    assert out.returncode == 2
+    assert message in out.stderr
+
+
+def test_module_colon_id_imports_the_module_first(tmp_path):
+    out = run(train_cmd(*SMALL, "--env", "zarm_envs:zarm_envs/FetchReach-v0", "--epochs", "1",
+                        "--updates-per-cycle", "0", "--run-dir", str(tmp_path), "--no-tensorboard"))
+    assert out.returncode == 0, out.stderr
+
+
+def test_import_zarm_envs_does_not_import_torch():
+    out = run(["-c", "import sys, zarm_envs, zarm_envs.trainer; print('torch' in sys.modules)"])
+    assert out.stdout.strip() == "False", out.stderr
+
+
+def test_every_config_field_has_a_docstring():
+    import dataclasses
+
+    docs = field_docs(TrainConfig)
+    missing = [f.name for f in dataclasses.fields(TrainConfig) if not docs.get(f.name)]
+    assert not missing

@@ -1,0 +1,56 @@
+"""Checkpoints: a run stopped mid-epoch and resumed continues exactly where it stopped."""
+
+import numpy as np
+import pytest
+import torch
+
+from zarm_envs.trainer import checkpoint
+from zarm_envs.trainer.errors import CheckpointError, ConfigError
+from zarm_envs.trainer.loop import config_for_resume, train
+
+from tests.trainer._small import small_config
+
+KEYS = ("epoch", "env_steps", "updates", "episodes", "test_success", "train_success", "buffer_transitions", "beta")
+
+
+@pytest.mark.parametrize("replay", ["pher-rank", "pher-prop"])
+def test_stop_and_resume_equals_an_uninterrupted_run(tmp_path, replay):
+    base = dict(algo="td3", replay=replay, epochs=2, cycles_per_epoch=4, updates_per_cycle=10, n_test_episodes=3)
+    straight = train(small_config(tmp_path / "a", **base))
+
+    stopped = train(small_config(tmp_path / "b", **base), stop_after_cycles=6)  # epoch 2, cycle 2
+    assert stopped.interrupted and len(stopped.history) == 1
+    payload = checkpoint.load(stopped.run_dir)
+    assert (payload["progress"]["epoch"], payload["progress"]["cycle"]) == (1, 2)
+    assert payload["replay"]["n_episodes"] == 6  # the buffer is in the checkpoint
+    cfg, payload = config_for_resume(stopped.run_dir)
+    resumed = train(cfg, resume_payload=payload)
+
+    assert not resumed.interrupted
+    assert len(resumed.history) == len(straight.history) == 2
+    for a, b in zip(straight.history, resumed.history):
+        assert {k: a[k] for k in KEYS} == {k: b[k] for k in KEYS}
+        assert a["losses/qf_loss"] == pytest.approx(b["losses/qf_loss"], rel=1e-6)
+    final_a, final_b = checkpoint.load(straight.run_dir), checkpoint.load(resumed.run_dir)
+    for name in ("obs", "ag", "g", "actions"):
+        np.testing.assert_array_equal(final_a["replay"][name], final_b["replay"][name])
+    np.testing.assert_array_equal(final_a["prioritizer"]["values"], final_b["prioritizer"]["values"])
+    for key, tensor in final_a["agent"]["modules"]["actor"].items():
+        torch.testing.assert_close(tensor, final_b["agent"]["modules"]["actor"][key], rtol=0, atol=0)
+
+
+def test_resume_can_extend_epochs_but_not_change_the_algorithm(tmp_path):
+    first = train(small_config(tmp_path, epochs=1, cycles_per_epoch=2, updates_per_cycle=5, n_test_episodes=1))
+    cfg, payload = config_for_resume(first.run_dir, {"epochs": 2})
+    assert train(cfg, resume_payload=payload).history[-1]["epoch"] == 2
+    with pytest.raises(ConfigError, match="--algo cannot change on resume"):
+        config_for_resume(first.run_dir, {"algo": "sac"})
+
+
+def test_missing_checkpoint_is_a_clear_error(tmp_path):
+    with pytest.raises(CheckpointError, match="no checkpoint at"):
+        checkpoint.load(tmp_path / "nowhere")
+    bad = tmp_path / "checkpoint.pt"
+    bad.write_text("not a checkpoint")
+    with pytest.raises(CheckpointError, match="cannot read checkpoint"):
+        checkpoint.load(tmp_path)
