@@ -24,3 +24,8 @@ def fixed_actions(n: int = 50, seed: int = 0) -> np.ndarray:
 
 def make(env_id: str, **kwargs):
     return gym.make(env_id, **kwargs)
+
+
+def grip_site(env_id: str) -> str:
+    """The site whose position is the observation's grip position."""
+    return "zarm_s622/z_efg_100/tcp" if "ZArm" in env_id else "fetch/grip"

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
-from tests.conftest import OBJECT_IDS, fixed_actions, make
+from tests.conftest import OBJECT_IDS, fixed_actions, grip_site, make
 from zarm_envs.rotations import euler_xyz_from_matrix
 
 
@@ -18,7 +18,7 @@ def test_object_slices(env_id):
         np.testing.assert_allclose(o[6:9], o[3:6] - o[0:3], atol=1e-15)
         np.testing.assert_array_equal(obs["achieved_goal"], o[3:6])
         np.testing.assert_allclose(o[3:6], data.site("cube/center").xpos, atol=1e-12)
-        np.testing.assert_allclose(o[0:3], data.site("fetch/grip").xpos, atol=1e-12)
+        np.testing.assert_allclose(o[0:3], data.site(grip_site(env_id)).xpos, atol=1e-12)
         obs, *_ = env.step(action)
 
 

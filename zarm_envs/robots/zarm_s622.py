@@ -185,18 +185,21 @@ class ZArmS622(Robot):
             data.ctrl[self._finger_act] = np.clip(travel, 0.0, FINGER_TRAVEL)
 
     def simulate(self, model: mujoco.MjModel, data: mujoco.MjData, n_substeps: int) -> None:
-        """Stream the joint target of this step as a linear ramp, one set-point per servo period.
+        """Stream this step's joint target as a linear ramp, one set-point per servo period.
 
-        Each set-point carries the ramp's velocity as feed-forward; the arm comes to rest at the target
-        once the ramp ends (the velocity set-point returns to zero in the last period).
+        Each set-point carries the ramp's velocity as feed-forward, except the last, which holds the
+        target at zero velocity so the arm settles on it.
         """
         q0, q1 = self._q_start_of_step, data.ctrl[self._arm_act].copy()
         periods = max(1, n_substeps // SERVO_PERIOD_SUBSTEPS)
         velocity = (q1 - q0) / (n_substeps * model.opt.timestep)
+        done = 0
         for i in range(1, periods + 1):
             data.ctrl[self._arm_act] = q0 + (q1 - q0) * (i / periods)
             data.ctrl[self._arm_vel_act] = velocity if i < periods else 0.0
-            mujoco.mj_step(model, data, nstep=SERVO_PERIOD_SUBSTEPS if i < periods else n_substeps - (periods - 1) * SERVO_PERIOD_SUBSTEPS)
+            n = SERVO_PERIOD_SUBSTEPS if i < periods else n_substeps - done
+            mujoco.mj_step(model, data, nstep=n)
+            done += n
         self._q_start_of_step = q1
 
     def info(self, data: mujoco.MjData) -> dict[str, Any]:
