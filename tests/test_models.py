@@ -46,6 +46,19 @@ def test_robot_asset_folder_is_complete():
         assert (folder / name).is_file(), f"{folder} lacks {name}"
 
 
+@pytest.mark.parametrize("model", ["zarm_s622", "z_efg_100"])
+def test_menagerie_model_folder_is_complete(model):
+    folder = assets_dir() / model
+    for name in (f"{model}.xml", "README.md", "LICENSE", "CHANGELOG.md"):
+        assert (folder / name).is_file(), f"{folder} lacks {name}"
+    if model == "zarm_s622":
+        assert (folder / "scene.xml").is_file() and (folder / "zarm_s622.png").is_file()
+        for mesh in ("base", "shoulder", "upper_arm", "forearm", "wrist1", "wrist2", "wrist3"):
+            assert (folder / "assets" / f"{mesh}.stl").is_file()
+    readme = (folder / "README.md").read_text()
+    assert "| status |" in readme and "assumed" in readme
+
+
 def test_physics_options_match_the_anchor():
     model = make("zarm_envs/FetchPush-v0").unwrapped.model
     assert model.opt.timestep == 0.002
