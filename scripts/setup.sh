@@ -17,4 +17,4 @@ fi
 PYTHON="${PYTHON:-python3}"
 [ -x .venv/bin/python ] || "$PYTHON" -m venv .venv
 .venv/bin/python -m pip install -q --upgrade pip
-.venv/bin/python -m pip install -q ".[test,media,calibration]"
+.venv/bin/python -m pip install -q ".[test,media,calibration,train]"
