@@ -1,0 +1,78 @@
+"""Runs in our interpreter: steps/s of the Z-Arm envs with the time spent in IK and in physics, as JSON."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import statistics
+import sys
+import time
+from pathlib import Path
+
+import gymnasium as gym
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+import zarm_envs  # noqa: E402,F401
+
+
+def measure(env_id: str, steps: int, repeats: int) -> dict:
+    env = gym.make(env_id)
+    inner = env.unwrapped
+    controller, robot = inner.robot.controller, inner.robot
+    timers = {"ik": 0.0, "physics": 0.0}
+    solve, simulate = controller.solve, robot.simulate
+
+    def timed_solve(*args, **kwargs):
+        t0 = time.perf_counter()
+        result = solve(*args, **kwargs)
+        timers["ik"] += time.perf_counter() - t0
+        return result
+
+    def timed_simulate(*args, **kwargs):
+        t0 = time.perf_counter()
+        simulate(*args, **kwargs)
+        timers["physics"] += time.perf_counter() - t0
+
+    controller.solve, robot.simulate = timed_solve, timed_simulate
+    actions = np.random.default_rng(0).uniform(-1, 1, size=(steps, 4)).astype(np.float32)
+    rates, ik_share, physics_share, iterations, residuals = [], [], [], [], []
+    for repeat in range(repeats):
+        env.reset(seed=repeat)
+        timers.update(ik=0.0, physics=0.0)
+        t0 = time.perf_counter()
+        for action in actions:
+            _, _, terminated, truncated, info = env.step(action)
+            iterations.append(info["ik_iterations"])
+            residuals.append(info["ik_residual"])
+            if terminated or truncated:
+                env.reset()
+        elapsed = time.perf_counter() - t0
+        rates.append(steps / elapsed)
+        ik_share.append(timers["ik"] / elapsed)
+        physics_share.append(timers["physics"] / elapsed)
+    rate = statistics.median(rates)
+    return {
+        "steps_per_s": rate,
+        "ik_us_per_step": 1e6 * statistics.median(ik_share) / rate,
+        "ik_share": statistics.median(ik_share),
+        "physics_share": statistics.median(physics_share),
+        "ik_iterations_median": float(np.median(iterations)),
+        "ik_iterations_p99": float(np.percentile(iterations, 99)),
+        "ik_residual_mm_median": 1e3 * float(np.median(residuals)),
+        "ik_residual_mm_p99": 1e3 * float(np.percentile(residuals, 99)),
+    }
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--side", choices=["ours"], default="ours")
+    parser.add_argument("--steps", type=int, default=5000)
+    parser.add_argument("--repeats", type=int, default=3)
+    args = parser.parse_args()
+    ids = ["ZArmReach-v0", "ZArmPush-v0", "ZArmPickAndPlace-v0"]
+    print("RESULT " + json.dumps({i: measure(i, args.steps, args.repeats) for i in ids}))
+
+
+if __name__ == "__main__":
+    main()
