@@ -9,12 +9,13 @@ from zarm_envs.trainer.prioritized import ProportionalPrioritizer
 from zarm_envs.trainer.sum_tree import MinTree, SumTree
 
 
-@pytest.mark.parametrize("capacity", [1, 2, 5, 8, 1000])
-def test_totals_and_prefix_search_are_exact(capacity):
+@pytest.mark.parametrize("branching", [2, 16])
+@pytest.mark.parametrize("capacity", [1, 2, 5, 8, 17, 1000])
+def test_totals_and_prefix_search_are_exact(capacity, branching):
     rng = np.random.default_rng(capacity)
     p = rng.integers(0, 10, size=capacity).astype(float)  # small integers: every partial sum is exact
     p[0] = max(p[0], 1.0)
-    tree = SumTree(capacity)
+    tree = SumTree(capacity, branching)
     tree.update(np.arange(capacity), p)
     assert tree.total == p.sum()
     np.testing.assert_array_equal(tree.values(), p)
@@ -23,7 +24,7 @@ def test_totals_and_prefix_search_are_exact(capacity):
     mass = np.arange(0, p.sum(), 0.5)
     expected = np.searchsorted(cum, mass, side="right") - 1
     np.testing.assert_array_equal(tree.find_prefix(mass), expected)
-    minimum = MinTree(capacity)
+    minimum = MinTree(capacity, branching)
     minimum.update(np.arange(capacity), p)
     assert minimum.min == p.min()
 
@@ -43,8 +44,9 @@ def test_stratified_sampling_frequencies_are_proportional_chi_square():
     assert result.pvalue > 1e-3, result
 
 
-def test_never_returns_an_unfilled_slot_even_at_the_total():
-    tree = SumTree(1000)
+@pytest.mark.parametrize("branching", [2, 16])
+def test_never_returns_an_unfilled_slot_even_at_the_total(branching):
+    tree = SumTree(1000, branching)
     tree.update(np.arange(3), [0.1, 0.2, 0.3])  # leaves 3..999 empty
     total = tree.total
     masses = np.array([0.0, total * (1 - 1e-16), total, total * 1.0000001, np.nextafter(total, np.inf), 1e9])
@@ -72,22 +74,25 @@ def test_never_returns_an_unfilled_slot_across_wraparound():
     assert written == set(range(capacity))
 
 
-def test_batched_update_equals_sequential_updates_including_duplicates():
+@pytest.mark.parametrize("branching", [2, 16])
+def test_batched_update_equals_sequential_updates_including_duplicates(branching):
     rng = np.random.default_rng(3)
     for tree_cls in (SumTree, MinTree):
-        batched, sequential = tree_cls(300), tree_cls(300)
+        batched, sequential = tree_cls(300, branching), tree_cls(300, branching)
         init = rng.random(300)
         batched.update(np.arange(300), init)
         for i in range(300):
             sequential.update(np.array([i]), init[i : i + 1])
-        np.testing.assert_array_equal(batched.nodes, sequential.nodes)
+        for lb, ls in zip(batched.levels, sequential.levels):
+            np.testing.assert_array_equal(lb, ls)
         for _ in range(20):
             idx = rng.integers(0, 300, size=64)  # duplicates included: the last write wins
             val = rng.random(64)
             batched.update(idx, val)
             for i, v in zip(idx, val):
                 sequential.update(np.array([i]), np.array([v]))
-            np.testing.assert_array_equal(batched.nodes, sequential.nodes)
+            for lb, ls in zip(batched.levels, sequential.levels):
+                np.testing.assert_array_equal(lb, ls)
 
 
 def test_bad_input_is_refused_with_the_value():

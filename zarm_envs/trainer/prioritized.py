@@ -25,7 +25,7 @@ from typing import Any
 import numpy as np
 
 from zarm_envs.trainer.errors import ReplayError
-from zarm_envs.trainer.sum_tree import MinTree, SumTree
+from zarm_envs.trainer.sum_tree import MinTree, SumTree, last_occurrence
 
 
 class Prioritizer(ABC):
@@ -110,11 +110,11 @@ class ProportionalPrioritizer(Prioritizer):
         return idx, weights.astype(np.float32)
 
     def update(self, indices: np.ndarray, td_abs: np.ndarray) -> None:
-        priority = np.abs(np.asarray(td_abs, dtype=np.float64)) + self.eps
+        priority = _priorities(td_abs, self.eps)
         self.max_priority = max(self.max_priority, float(priority.max()))
-        value = priority**self.alpha
-        self.sum_tree.update(indices, value)
-        self.min_tree.update(indices, value)
+        leaves, values = last_occurrence(self.sum_tree.check_indices(indices), priority**self.alpha)
+        self.sum_tree.write_unique(leaves, values)  # both trees share the checked, deduplicated batch
+        self.min_tree.write_unique(leaves, values)
 
     def probabilities(self, indices: np.ndarray) -> np.ndarray:
         """P(i) of the given leaves."""
@@ -161,7 +161,7 @@ class RankPrioritizer(Prioritizer):
 
     def _sort(self) -> None:
         filled = np.flatnonzero(self.priority > 0)
-        self._order = filled[np.argsort(-self.priority[filled], kind="stable")]
+        self._order = filled[np.argsort(-self.priority[filled])]
         self._dirty = False
         self._updates_since_sort = 0
 
@@ -187,7 +187,7 @@ class RankPrioritizer(Prioritizer):
         return self._order[ranks], weights.astype(np.float32)
 
     def update(self, indices: np.ndarray, td_abs: np.ndarray) -> None:
-        priority = np.abs(np.asarray(td_abs, dtype=np.float64)) + self.eps
+        priority = _priorities(td_abs, self.eps)
         self.max_priority = max(self.max_priority, float(priority.max()))
         self.priority[np.asarray(indices, dtype=np.int64)] = priority
         self._updates_since_sort += 1
@@ -204,6 +204,14 @@ class RankPrioritizer(Prioritizer):
         self._order = np.asarray(state["order"], dtype=np.int64)
         self._dirty = bool(state["dirty"])
         self._updates_since_sort = int(state["updates_since_sort"])
+
+
+def _priorities(td_abs: np.ndarray, eps: float) -> np.ndarray:
+    """|delta| + eps, refusing NaN or inf (which would corrupt the trees)."""
+    priority = np.abs(np.asarray(td_abs, dtype=np.float64)) + eps
+    if not np.all(np.isfinite(priority)):
+        raise ReplayError(f"TD errors must be finite, got {priority[~np.isfinite(priority)][0]!r}")
+    return priority
 
 
 def make_prioritizer(replay: str, capacity: int, alpha: float, eps: float, sort_every: int) -> Prioritizer:
