@@ -27,6 +27,9 @@ def _parser() -> argparse.ArgumentParser:
                    help="output YAML (a .json beside it) [default: calibration.yaml]")
     f.add_argument("--no-holdout", action="store_true", help="skip the leave-one-out hold-out error")
     f.add_argument("--strict", action="store_true", help="exit with status 3 when the fit has warnings")
+    f.add_argument("--robot-noise-mm", type=float, default=0.0,
+                   help="robot pose noise per axis [mm]; > 0 models it (a correction per pose) [default: 0]")
+    f.add_argument("--robot-noise-deg", type=float, default=0.0, help="robot rotation noise per axis [deg]")
     d = sub.add_parser("detect", help="write overlay images of the detections")
     d.add_argument("folder", type=Path)
     d.add_argument("-o", "--output", type=Path, default=None, help="overlay folder [default: FOLDER/overlays]")
@@ -62,7 +65,9 @@ def _fit(args: argparse.Namespace) -> int:
     from calibration.pipeline import calibrate
     from calibration.solver import FitOptions
 
-    result, content = calibrate(args.folder, FitOptions(holdout=not args.no_holdout))
+    options = FitOptions(holdout=not args.no_holdout, robot_sigma_m=args.robot_noise_mm * 1e-3,
+                         robot_sigma_deg=args.robot_noise_deg)
+    result, content = calibrate(args.folder, options)
     yaml_path, json_path = write_calibration(args.output, content)
     t = result.T_base_camera[:3, 3]
     print(f"T_base_camera translation [m]: {t[0]:.4f} {t[1]:.4f} {t[2]:.4f}")

@@ -248,8 +248,12 @@ def result_to_dict(result, camera: CameraIntrinsics, target: Target, source: str
             "camera_rotation_deg": num(result.sigma_camera_deg),
             "target_translation_mm": num(result.sigma_target_mm),
             "target_rotation_deg": num(result.sigma_target_deg),
-            "note": "RMS of the 3-D error from the fit covariance (J^T J)^-1 s^2; pixel noise only, robot pose "
-                    "and intrinsics errors come on top",
+            "robot_pose_noise_modelled": {"translation_mm": result.robot_noise[0] * 1e3,
+                                          "rotation_deg": result.robot_noise[1]},
+            "note": ("RMS of the 3-D error from the fit covariance (J^T J)^-1 s^2; "
+                     + ("includes the modelled robot pose noise; " if any(result.robot_noise) else
+                        "pixel noise only (robot pose noise not modelled: see --robot-noise-mm); ")
+                     + "intrinsics errors come on top"),
         },
         "residuals": {
             "rms_px": num(result.rms_px),

@@ -24,7 +24,7 @@ from calibration.camera import CameraIntrinsics, project
 from calibration.closed_form import closed_form
 from calibration.errors import DegenerateDataError, SolverError
 from calibration.transforms import (
-    invert, make_T, rotation_angle, rotation_distance, rotvec_to_matrix, transform_points, check_transform)
+    invert, make_T, rotation_angle, rotation_distance, rotvec_to_matrix, rotvecs_to_matrices, transform_points, check_transform)
 
 
 class View(NamedTuple):
@@ -58,6 +58,10 @@ class FitOptions:
         max_outlier_rounds: reject-and-refit rounds.
         holdout: compute the leave-one-out hold-out error (one refit per view).
         min_rotation_deg: warn when the largest rotation between any two flange poses is below this [deg].
+        robot_sigma_m: robot pose noise per axis [m]; with `robot_sigma_deg`, when either is > 0, every
+            recorded flange pose gets a correction with this Gaussian prior (errors in variables), and the
+            expected error includes robot pose noise. 0: poses are taken as exact.
+        robot_sigma_deg: robot rotation noise per axis [deg].
     """
 
     min_views: int = 6
@@ -70,6 +74,8 @@ class FitOptions:
     max_outlier_rounds: int = 3
     holdout: bool = True
     min_rotation_deg: float = 30.0
+    robot_sigma_m: float = 0.0
+    robot_sigma_deg: float = 0.0
 
 
 class ViewReport(NamedTuple):
@@ -104,8 +110,10 @@ class FitResult:
         closed_form_spread_deg: largest angle between the closed forms' camera rotations [deg].
         initial_method: the closed form the refinement started from.
         covariance: 12x12 parameter covariance (camera rotation, camera translation, target rotation,
-            target translation; rotations as left perturbations in the base / flange frame) [rad, m].
+            target translation; rotations as left perturbations in the base / flange frame) [rad, m]; includes
+            robot pose noise only when the options give it.
         warnings: problems a user must know about.
+        robot_noise: the robot pose noise the fit modelled, per axis (m, deg); (0, 0): poses taken as exact.
     """
 
     T_base_camera: np.ndarray
@@ -124,6 +132,7 @@ class FitResult:
     initial_method: str
     covariance: np.ndarray
     warnings: list[str] = field(default_factory=list)
+    robot_noise: tuple[float, float] = (0.0, 0.0)
 
     @property
     def views_used(self) -> int:
@@ -143,28 +152,41 @@ def solve_pnp(view: View, camera: CameraIntrinsics) -> np.ndarray:
 
 
 class _Problem:
-    """Stacked corners of several views and the residual function of the 12 parameters."""
+    """Stacked corners of several views and the residual function.
+
+    Parameters: x = (w_bc, v_bc, w_ft, v_ft) perturbations of the two transforms (R = exp(w) R0, t = t0 + v).
+    `predict` optionally applies per-view flange pose corrections (see `calibration.pose_noise`).
+    """
 
     def __init__(self, views: Sequence[View], camera: CameraIntrinsics) -> None:
         counts = [len(v.image_points) for v in views]
+        self.n_views = len(views)
         self.view_index = np.repeat(np.arange(len(views)), counts)
         self.P_target = np.concatenate([np.asarray(v.object_points, float) for v in views])
         self.uv = np.concatenate([np.asarray(v.image_points, float) for v in views])
-        self.R_bf = np.stack([v.T_base_flange[:3, :3] for v in views])[self.view_index]
-        self.t_bf = np.stack([v.T_base_flange[:3, 3] for v in views])[self.view_index]
+        self.R_bf_views = np.stack([v.T_base_flange[:3, :3] for v in views])
+        self.t_bf_views = np.stack([v.T_base_flange[:3, 3] for v in views])
+        self.R_bf = self.R_bf_views[self.view_index]
+        self.t_bf = self.t_bf_views[self.view_index]
         self.K, self.D = camera.K, camera.D
+        self.n_params = 12
 
     @staticmethod
     def transforms(x: np.ndarray, T0_bc: np.ndarray, T0_ft: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Apply the perturbation x = (w_bc, v_bc, w_ft, v_ft): R = exp(w) R0, t = t0 + v."""
+        """Apply the perturbation x[:12] = (w_bc, v_bc, w_ft, v_ft): R = exp(w) R0, t = t0 + v."""
         T_bc = make_T(rotvec_to_matrix(x[0:3]) @ T0_bc[:3, :3], T0_bc[:3, 3] + x[3:6])
         T_ft = make_T(rotvec_to_matrix(x[6:9]) @ T0_ft[:3, :3], T0_ft[:3, 3] + x[9:12])
         return T_bc, T_ft
 
-    def predict(self, T_bc: np.ndarray, T_ft: np.ndarray) -> np.ndarray:
-        """(N, 2) predicted pixels of every corner."""
+    def predict(self, T_bc: np.ndarray, T_ft: np.ndarray, corrections: np.ndarray | None = None) -> np.ndarray:
+        """(N, 2) predicted pixels of every corner (flange poses corrected by `corrections` (n, 6) if given)."""
+        R_bf, t_bf = self.R_bf, self.t_bf
+        if corrections is not None:
+            R_views = rotvecs_to_matrices(corrections[:, :3]) @ self.R_bf_views
+            R_bf = R_views[self.view_index]
+            t_bf = (self.t_bf_views + corrections[:, 3:])[self.view_index]
         q = self.P_target @ T_ft[:3, :3].T + T_ft[:3, 3]
-        q = np.einsum("nij,nj->ni", self.R_bf, q) + self.t_bf
+        q = np.einsum("nij,nj->ni", R_bf, q) + t_bf
         p_cam = (q - T_bc[:3, 3]) @ T_bc[:3, :3]
         return project(p_cam, self.K, self.D)
 
@@ -173,9 +195,9 @@ class _Problem:
 
     def jacobian(self, x: np.ndarray, T0_bc: np.ndarray, T0_ft: np.ndarray) -> np.ndarray:
         """Central-difference Jacobian of the raw (non-robust) residuals."""
-        J = np.empty((self.uv.size, 12))
-        for k in range(12):
-            h = np.zeros(12)
+        J = np.empty((self.residuals(x, T0_bc, T0_ft).size, self.n_params))
+        for k in range(self.n_params):
+            h = np.zeros(self.n_params)
             h[k] = 1e-6
             J[:, k] = (self.residuals(x + h, T0_bc, T0_ft) - self.residuals(x - h, T0_bc, T0_ft)) / 2e-6
         return J
@@ -184,10 +206,11 @@ class _Problem:
 def _refine(problem: _Problem, T_bc: np.ndarray, T_ft: np.ndarray, options: FitOptions
             ) -> tuple[np.ndarray, np.ndarray]:
     """Robust joint least squares from an initial guess; returns the refined (T_base_camera, T_flange_target)."""
+    tol = 1e-15
     for _ in range(2):  # re-linearise once around the first solution
-        sol = least_squares(problem.residuals, np.zeros(12), args=(T_bc, T_ft), method="trf", loss=options.loss,
-                            f_scale=options.f_scale_px, x_scale="jac", ftol=1e-15, xtol=1e-15, gtol=1e-15,
-                            max_nfev=200)
+        sol = least_squares(problem.residuals, np.zeros(problem.n_params), args=(T_bc, T_ft), method="trf",
+                            loss=options.loss, f_scale=options.f_scale_px, x_scale="jac", ftol=tol, xtol=tol,
+                            gtol=tol, max_nfev=200)
         if not np.all(np.isfinite(sol.x)):
             raise SolverError("least-squares refinement produced non-finite parameters")
         T_bc, T_ft = problem.transforms(sol.x, T_bc, T_ft)
@@ -301,12 +324,28 @@ def fit(views: Sequence[View], camera: CameraIntrinsics, options: FitOptions | N
                         + ", ".join(views[i].name for i in np.flatnonzero(~used)))
 
     kept = [v for v, u in zip(views, used) if u]
+    pose_prior = None
+    if options.robot_sigma_m > 0 or options.robot_sigma_deg > 0:
+        # errors in variables; prior rows in pixel-equivalent units s_px / sigma, s_px from the exact-pose fit
+        from calibration.pose_noise import refine_with_pose_noise
+
+        plain = _Problem(kept, camera)
+        s_px = max(float(np.sqrt(np.mean((plain.predict(T_bc, T_ft) - plain.uv) ** 2))), 0.05)
+        w_rot = s_px / max(np.radians(options.robot_sigma_deg), 1e-6)
+        w_pos = s_px / max(options.robot_sigma_m, 1e-7)
+        pose_prior = np.array([w_rot] * 3 + [w_pos] * 3)
+
+        def refine_eiv(vs: list[View], T_bc0: np.ndarray, T_ft0: np.ndarray):
+            return refine_with_pose_noise(_Problem(vs, camera), T_bc0, T_ft0, pose_prior, options.f_scale_px)
+
+        T_bc, T_ft, _corrections, cov_unit, s2 = refine_eiv(kept, T_bc, T_ft)
+        cov = s2 * cov_unit
     final = _Problem(kept, camera)
-    r = final.residuals(np.zeros(12), T_bc, T_ft)
-    J = final.jacobian(np.zeros(12), T_bc, T_ft)
-    dof = max(r.size - 12, 1)
-    s2 = float(r @ r) / dof
-    cov = s2 * np.linalg.pinv(J.T @ J)
+    if pose_prior is None:
+        r = final.residuals(np.zeros(12), T_bc, T_ft)
+        J = final.jacobian(np.zeros(12), T_bc, T_ft)
+        s2 = float(r @ r) / max(r.size - 12, 1)
+        cov = s2 * np.linalg.pinv(J.T @ J)
     sig = [float(np.sqrt(max(np.trace(cov[k:k + 3, k:k + 3]), 0.0))) for k in (0, 3, 6, 9)]
 
     rms, mx = _per_view_errors(problem, T_bc, T_ft, len(views))
@@ -314,10 +353,13 @@ def fit(views: Sequence[View], camera: CameraIntrinsics, options: FitOptions | N
     if options.holdout and len(kept) > options.min_views:
         loo = FitOptions(**{**options.__dict__, "holdout": False})
         for i in np.flatnonzero(used):
-            others = _Problem([v for k, (v, u) in enumerate(zip(views, used)) if u and k != i], camera)
-            T_bc_i, T_ft_i = _refine(others, T_bc, T_ft, loo)
+            others = [v for k, (v, u) in enumerate(zip(views, used)) if u and k != i]
+            if pose_prior is None:
+                T_bc_i, T_ft_i = _refine(_Problem(others, camera), T_bc, T_ft, loo)
+            else:
+                T_bc_i, T_ft_i = refine_eiv(others, T_bc, T_ft)[:2]
             holdout[i] = _per_view_errors(_Problem([views[i]], camera), T_bc_i, T_ft_i, 1)[0][0]
-    err_used = np.linalg.norm(final.predict(T_bc, T_ft) - final.uv, axis=1)
+    err_used = np.linalg.norm(final.predict(T_bc, T_ft) - final.uv, axis=1)  # at the recorded poses
     sigma_mm, sigma_deg = sig[1] * 1e3, float(np.degrees(sig[0]))
     if sigma_mm > 5.0 or sigma_deg > 0.5:
         warnings.append(f"large expected error ({sigma_mm:.1f} mm, {sigma_deg:.2f} deg 1-sigma): add views with more "
@@ -334,7 +376,7 @@ def fit(views: Sequence[View], camera: CameraIntrinsics, options: FitOptions | N
         holdout_rms_px=float(np.sqrt(np.mean(used_holdout**2))) if np.all(np.isfinite(used_holdout)) else float("nan"),
         views=reports, closed_form={m: c[0] for m, c in candidates.items()},
         closed_form_spread_mm=spread_mm, closed_form_spread_deg=spread_deg, initial_method=initial,
-        covariance=cov, warnings=warnings)
+        covariance=cov, warnings=warnings, robot_noise=(options.robot_sigma_m, options.robot_sigma_deg))
 
 
 def _spread(Ts: list[np.ndarray]) -> tuple[float, float]:

@@ -46,6 +46,20 @@ def rotvec_to_matrix(w: np.ndarray) -> np.ndarray:
     return np.eye(3) + np.sin(theta) / theta * K + (1.0 - np.cos(theta)) / theta**2 * K @ K
 
 
+def rotvecs_to_matrices(w: np.ndarray) -> np.ndarray:
+    """(n, 3, 3) rotation matrices of (n, 3) rotation vectors [rad] (vectorised Rodrigues)."""
+    w = np.asarray(w, float).reshape(-1, 3)
+    theta = np.linalg.norm(w, axis=1)
+    small = theta < 1e-8
+    safe = np.where(small, 1.0, theta)
+    a = np.where(small, 1.0 - theta**2 / 6.0, np.sin(theta) / safe)
+    b = np.where(small, 0.5 - theta**2 / 24.0, (1.0 - np.cos(theta)) / safe**2)
+    K = np.zeros((len(w), 3, 3))
+    K[:, 0, 1], K[:, 0, 2], K[:, 1, 2] = -w[:, 2], w[:, 1], -w[:, 0]
+    K[:, 1, 0], K[:, 2, 0], K[:, 2, 1] = w[:, 2], -w[:, 1], w[:, 0]
+    return np.eye(3) + a[:, None, None] * K + b[:, None, None] * (K @ K)
+
+
 def matrix_to_rotvec(R: np.ndarray) -> np.ndarray:
     """Rotation vector [rad] of a rotation matrix; stable near 0 and pi."""
     q = matrix_to_quat_xyzw(R)

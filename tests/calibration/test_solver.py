@@ -141,3 +141,31 @@ def test_report_fields():
     assert 0.3 < result.rms_px < 1.0 and result.holdout_rms_px > result.rms_px
     assert all(np.isfinite(v.holdout_rms_px) for v in result.views)
     assert result.covariance.shape == (12, 12)
+
+
+def test_modelling_robot_pose_noise_improves_accuracy_and_makes_the_expected_error_honest():
+    plain, plain_sigma = _trials(BOARD, 0.5e-3, np.radians(0.05), n=30)
+    errs, sigmas = [], []
+    for seed in range(30):
+        rng = np.random.default_rng(1000 + seed)
+        scenario = random_scenario(rng, BOARD, n_views=15, distance_m=0.9)
+        views = corner_views(rng, scenario, BOARD, noise_px=0.5, pose_noise_m=0.5e-3, pose_noise_rad=np.radians(0.05))
+        result = fit(views, DEFAULT_CAMERA, FitOptions(holdout=False, robot_sigma_m=0.5e-3, robot_sigma_deg=0.05))
+        errs.append(transform_error(result.T_base_camera, scenario.T_base_camera)[0] * 1e3)
+        sigmas.append(result.sigma_camera_mm)
+    errs, sigmas = np.asarray(errs), np.asarray(sigmas)
+    assert np.median(errs) < 0.9 * np.median(plain[:, 0])
+    rms = np.sqrt(np.mean(errs**2))
+    # pixel-only covariance underestimates the error under robot noise; the modelled one predicts it
+    assert np.sqrt(np.mean(plain_sigma**2)) < 0.7 * np.sqrt(np.mean(plain[:, 0] ** 2))
+    assert 1 / 1.4 < rms / np.sqrt(np.mean(sigmas**2)) < 1.4
+
+
+def test_pose_noise_model_is_exact_on_noise_free_data():
+    rng = np.random.default_rng(21)
+    scenario = random_scenario(rng, BOARD, DISTORTED)
+    views = corner_views(rng, scenario, BOARD, DISTORTED, noise_px=0.0)
+    result = fit(views, DISTORTED, FitOptions(robot_sigma_m=0.5e-3, robot_sigma_deg=0.05))
+    t, r, t2, r2 = _errors(result, scenario)
+    assert max(t, t2) < 1e-6 and max(r, r2) < 1e-6
+    assert result.robot_noise == (0.5e-3, 0.05)

@@ -1,0 +1,102 @@
+"""Calibration accuracy: our joint reprojection fit vs every OpenCV closed form, on the same seeded data.
+
+    python benchmarks/calibration_accuracy.py [--trials 100] [--out benchmarks/calibration_accuracy.md]
+
+Each trial (seed 2000 + k): a random eye-to-hand setup (`calibration.simulate.random_scenario`: camera about
+0.9 m from the Z-Arm workspace, 640x480, f = 600 px, no distortion; 15 flange poses with the target at
+0.7-1.1 m depth, tilted up to 45 deg and spun +-90 deg), every corner projected with Gaussian noise of
+0.5 px per coordinate, optionally robot pose noise (0.5 mm per axis, 0.05 deg per rotation axis) on the
+recorded flange poses. The closed forms get the same per-view PnP (IPPE + LM) poses our solver starts from,
+called the eye-to-hand way round (see calibration/closed_form.py). Error of T_base_camera: distance between
+camera positions [mm] and rotation angle [deg]. Exit 1 if ours is not >= 10x more accurate (median
+translation) than the best closed form in every row.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+
+from calibration.closed_form import ALL_METHODS, closed_form  # noqa: E402
+from calibration.simulate import DEFAULT_CAMERA, corner_views, random_scenario  # noqa: E402
+from calibration.solver import FitOptions, fit, solve_pnp  # noqa: E402
+from calibration.targets import AprilTagTarget, CharucoTarget  # noqa: E402
+from calibration.transforms import transform_error  # noqa: E402
+
+TARGETS = {
+    "AprilTag tag36h11, 80 mm": AprilTagTarget("tag36h11", 0, 0.08),
+    "ChArUco 5x4, 40 mm squares (12 corners)": CharucoTarget((5, 4), 0.04, 0.03, "DICT_4X4_50"),
+    "ChArUco 5x4, 30 mm squares (12 corners)": CharucoTarget((5, 4), 0.03, 0.022, "DICT_4X4_50"),
+}
+CONDITIONS = {
+    "0.5 px": (0.0, 0.0),
+    "0.5 px + robot 0.5 mm / 0.05 deg": (0.5e-3, np.radians(0.05)),
+}
+
+
+def run(trials: int) -> tuple[list[str], bool]:
+    lines, ok = [], True
+    lines.append(f"{trials} seeded trials per row (seeds 2000..{2000 + trials - 1}), 15 views, camera ~0.9 m, "
+                 "640x480, f = 600 px. Error of T_base_camera: median / p95.\n")
+    lines.append("| target | noise | method | translation median [mm] | p95 [mm] | rotation median [deg] | p95 [deg] |")
+    lines.append("|---|---|---|---|---|---|---|")
+    for tname, target in TARGETS.items():
+        for cname, (pose_m, pose_rad) in CONDITIONS.items():
+            errs: dict[str, list[tuple[float, float]]] = {m: [] for m in ("ours", *ALL_METHODS)}
+            for k in range(trials):
+                rng = np.random.default_rng(2000 + k)
+                scenario = random_scenario(rng, target, DEFAULT_CAMERA, n_views=15, distance_m=0.9)
+                views = corner_views(rng, scenario, target, DEFAULT_CAMERA, noise_px=0.5, pose_noise_m=pose_m,
+                                     pose_noise_rad=pose_rad)
+                result = fit(views, DEFAULT_CAMERA, FitOptions(holdout=False))
+                e = transform_error(result.T_base_camera, scenario.T_base_camera)
+                errs["ours"].append((e[0] * 1e3, np.degrees(e[1])))
+                T_ct = [solve_pnp(v, DEFAULT_CAMERA) for v in views]
+                T_bf = [v.T_base_flange for v in views]
+                for m in ALL_METHODS:
+                    try:
+                        T_bc, _ = closed_form(m, T_bf, T_ct)
+                        e = transform_error(T_bc, scenario.T_base_camera)
+                        errs[m].append((e[0] * 1e3, np.degrees(e[1])))
+                    except Exception:  # a failed closed form counts as infinitely wrong
+                        errs[m].append((np.inf, np.inf))
+            stats = {m: (np.median(np.asarray(v), axis=0), np.percentile(np.asarray(v), 95, axis=0))
+                     for m, v in errs.items()}
+            best = min(ALL_METHODS, key=lambda m: stats[m][0][0])
+            for m in ("ours", *ALL_METHODS):
+                med, p95 = stats[m]
+                label = f"**{m}**" if m == "ours" else (f"{m} (best closed form)" if m == best else m)
+                lines.append(f"| {tname} | {cname} | {label} | {med[0]:.2f} | {p95[0]:.2f} | {med[1]:.3f} | "
+                             f"{p95[1]:.3f} |")
+            ratio_t = stats[best][0][0] / stats["ours"][0][0]
+            ratio_r = min(stats[m][0][1] for m in ALL_METHODS) / stats["ours"][0][1]
+            lines.append(f"| {tname} | {cname} | ratio best closed form / ours (median) | {ratio_t:.1f}x | | "
+                         f"{ratio_r:.1f}x | |")
+            ok &= ratio_t >= 10.0
+    return lines, ok
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--trials", type=int, default=100)
+    parser.add_argument("--out", type=Path, default=None, help="also write the table to this file")
+    args = parser.parse_args()
+    t0 = time.time()
+    lines, ok = run(args.trials)
+    lines.append(f"\n({time.time() - t0:.0f} s; command: python benchmarks/calibration_accuracy.py "
+                 f"--trials {args.trials}; target >= 10x: {'met' if ok else 'NOT met'} in every row)")
+    text = "\n".join(lines)
+    print(text)
+    if args.out:
+        args.out.write_text(text + "\n")
+    return 0 if ok else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
