@@ -324,7 +324,9 @@ def train(cfg: TrainConfig, resume_payload: dict[str, Any] | None = None,
                     if bar is not None:
                         bar.update(1)
                         acc = p.epoch_acc
-                        bar.set_postfix(train_success=f"{acc['train_success'] / acc['episodes']:.2f}",
+                        test = p.history[-1]["test_success"] if p.history else float("nan")
+                        bar.set_postfix(test_success=f"{test:.2f}",
+                                        train_success=f"{acc['train_success'] / acc['episodes']:.2f}",
                                         SPS=f"{run.spec.horizon * acc['episodes'] / max(acc['rollout_s'] + acc['update_s'], 1e-9):.0f}")
                     if stop.requested or (stop_after_cycles is not None and cycles_this_call >= stop_after_cycles):
                         checkpoint.save(ckpt_path, checkpoint_payload(run))
