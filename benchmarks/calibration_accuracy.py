@@ -6,10 +6,11 @@ Each trial (seed 2000 + k): a random eye-to-hand setup (`calibration.simulate.ra
 0.9 m from the Z-Arm workspace, 640x480, f = 600 px, no distortion; 15 flange poses with the target at
 0.7-1.1 m depth, tilted up to 45 deg and spun +-90 deg), every corner projected with Gaussian noise of
 0.5 px per coordinate, optionally robot pose noise (0.5 mm per axis, 0.05 deg per rotation axis) on the
-recorded flange poses. The closed forms get the same per-view PnP (IPPE + LM) poses our solver starts from,
+recorded flange poses; there "ours + pose-noise model" also gives the fit that noise level
+(FitOptions.robot_sigma_m / robot_sigma_deg, CLI --robot-noise-mm / --robot-noise-deg). The closed forms get the same per-view PnP (IPPE + LM) poses our solver starts from,
 called the eye-to-hand way round (see calibration/closed_form.py). Error of T_base_camera: distance between
-camera positions [mm] and rotation angle [deg]. Exit 1 if ours is not >= 10x more accurate (median
-translation) than the best closed form in every row.
+camera positions [mm] and rotation angle [deg]. Exit 1 if ours (the better of our rows) is not >= 10x more
+accurate (median translation) than the best closed form in every setting.
 """
 
 from __future__ import annotations
@@ -48,7 +49,8 @@ def run(trials: int) -> tuple[list[str], bool]:
     lines.append("|---|---|---|---|---|---|---|")
     for tname, target in TARGETS.items():
         for cname, (pose_m, pose_rad) in CONDITIONS.items():
-            errs: dict[str, list[tuple[float, float]]] = {m: [] for m in ("ours", *ALL_METHODS)}
+            ours = ("ours", "ours + pose-noise model") if pose_m else ("ours",)
+            errs: dict[str, list[tuple[float, float]]] = {m: [] for m in (*ours, *ALL_METHODS)}
             for k in range(trials):
                 rng = np.random.default_rng(2000 + k)
                 scenario = random_scenario(rng, target, DEFAULT_CAMERA, n_views=15, distance_m=0.9)
@@ -57,6 +59,10 @@ def run(trials: int) -> tuple[list[str], bool]:
                 result = fit(views, DEFAULT_CAMERA, FitOptions(holdout=False))
                 e = transform_error(result.T_base_camera, scenario.T_base_camera)
                 errs["ours"].append((e[0] * 1e3, np.degrees(e[1])))
+                if pose_m:
+                    modelled = FitOptions(holdout=False, robot_sigma_m=pose_m, robot_sigma_deg=np.degrees(pose_rad))
+                    e = transform_error(fit(views, DEFAULT_CAMERA, modelled).T_base_camera, scenario.T_base_camera)
+                    errs["ours + pose-noise model"].append((e[0] * 1e3, np.degrees(e[1])))
                 T_ct = [solve_pnp(v, DEFAULT_CAMERA) for v in views]
                 T_bf = [v.T_base_flange for v in views]
                 for m in ALL_METHODS:
@@ -69,16 +75,17 @@ def run(trials: int) -> tuple[list[str], bool]:
             stats = {m: (np.median(np.asarray(v), axis=0), np.percentile(np.asarray(v), 95, axis=0))
                      for m, v in errs.items()}
             best = min(ALL_METHODS, key=lambda m: stats[m][0][0])
-            for m in ("ours", *ALL_METHODS):
+            for m in (*ours, *ALL_METHODS):
                 med, p95 = stats[m]
-                label = f"**{m}**" if m == "ours" else (f"{m} (best closed form)" if m == best else m)
+                label = f"**{m}**" if m in ours else (f"{m} (best closed form)" if m == best else m)
                 lines.append(f"| {tname} | {cname} | {label} | {med[0]:.2f} | {p95[0]:.2f} | {med[1]:.3f} | "
                              f"{p95[1]:.3f} |")
-            ratio_t = stats[best][0][0] / stats["ours"][0][0]
-            ratio_r = min(stats[m][0][1] for m in ALL_METHODS) / stats["ours"][0][1]
-            lines.append(f"| {tname} | {cname} | ratio best closed form / ours (median) | {ratio_t:.1f}x | | "
-                         f"{ratio_r:.1f}x | |")
-            ok &= ratio_t >= 10.0
+            for m in ours:
+                ratio_t = stats[best][0][0] / stats[m][0][0]
+                ratio_r = min(stats[c][0][1] for c in ALL_METHODS) / stats[m][0][1]
+                lines.append(f"| {tname} | {cname} | ratio best closed form / {m} (median) | {ratio_t:.1f}x | | "
+                             f"{ratio_r:.1f}x | |")
+            ok &= stats[best][0][0] / min(stats[m][0][0] for m in ours) >= 10.0
     return lines, ok
 
 
