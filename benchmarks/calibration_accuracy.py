@@ -20,15 +20,17 @@ import sys
 import time
 from pathlib import Path
 
+import cv2
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-from calibration.closed_form import ALL_METHODS, closed_form  # noqa: E402
-from calibration.simulate import DEFAULT_CAMERA, corner_views, random_scenario  # noqa: E402
-from calibration.solver import FitOptions, fit, solve_pnp  # noqa: E402
-from calibration.targets import AprilTagTarget, CharucoTarget  # noqa: E402
-from calibration.transforms import transform_error  # noqa: E402
+from calibration.closed_form import ALL_METHODS, closed_form
+from calibration.errors import SolverError
+from calibration.simulate import DEFAULT_CAMERA, corner_views, random_scenario
+from calibration.solver import FitOptions, fit, solve_pnp
+from calibration.targets import AprilTagTarget, CharucoTarget
+from calibration.transforms import transform_error
 
 TARGETS = {
     "AprilTag tag36h11, 80 mm": AprilTagTarget("tag36h11", 0, 0.08),
@@ -70,7 +72,7 @@ def run(trials: int) -> tuple[list[str], bool]:
                         T_bc, _ = closed_form(m, T_bf, T_ct)
                         e = transform_error(T_bc, scenario.T_base_camera)
                         errs[m].append((e[0] * 1e3, np.degrees(e[1])))
-                    except Exception:  # a failed closed form counts as infinitely wrong
+                    except (cv2.error, SolverError):  # a failed closed form counts as infinitely wrong
                         errs[m].append((np.inf, np.inf))
             stats = {m: (np.median(np.asarray(v), axis=0), np.percentile(np.asarray(v), 95, axis=0))
                      for m, v in errs.items()}

@@ -47,7 +47,7 @@ class CameraIntrinsics:
         object.__setattr__(self, "D", D)
 
     @classmethod
-    def from_fov(cls, width: int, height: int, f_px: float, D: np.ndarray | None = None) -> "CameraIntrinsics":
+    def from_fov(cls, width: int, height: int, f_px: float, D: np.ndarray | None = None) -> CameraIntrinsics:
         """Square pixels of focal length `f_px` [px], principal point at the image centre."""
         K = np.array([[f_px, 0.0, (width - 1) / 2], [0.0, f_px, (height - 1) / 2], [0.0, 0.0, 1.0]])
         return cls(width, height, K, np.zeros(5) if D is None else np.asarray(D, float))

@@ -117,4 +117,8 @@ class Detector:
             markers = 0 if marker_ids is None else len(marker_ids)
             return _failed(f"only {n} ChArUco corners found (need {self.min_corners}; {markers} markers seen)")
         ids = np.asarray(ids, int).reshape(-1)
-        return Detection(True, "", ids, np.asarray(corners, float).reshape(-1, 2), self.target.object_points(ids))
+        obj = self.target.object_points(ids)
+        spread = np.linalg.svd(obj[:, :2] - obj[:, :2].mean(axis=0), compute_uv=False)
+        if spread[1] < 0.1 * spread[0]:
+            return _failed(f"{n} ChArUco corners found but nearly collinear (one row or column): pose undetermined")
+        return Detection(True, "", ids, np.asarray(corners, float).reshape(-1, 2), obj)

@@ -24,7 +24,7 @@ def _huber_weights(e: np.ndarray, f_scale: float) -> np.ndarray:
     return np.repeat(np.sqrt(w), 2)
 
 
-def refine_with_pose_noise(problem: "Problem", T_bc: np.ndarray, T_ft: np.ndarray, prior_weights: np.ndarray,
+def refine_with_pose_noise(problem: Problem, T_bc: np.ndarray, T_ft: np.ndarray, prior_weights: np.ndarray,
                            f_scale_px: float, max_iterations: int = 50
                            ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, float]:
     """Refine (T_base_camera, T_flange_target) with per-view flange pose corrections.

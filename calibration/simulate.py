@@ -37,8 +37,9 @@ class Scenario(NamedTuple):
     T_base_flange: np.ndarray
 
 
-def look_at(position: np.ndarray, target: np.ndarray, up: np.ndarray = np.array([0.0, 0.0, 1.0])) -> np.ndarray:
-    """T_base_camera of an OpenCV optical camera at `position` looking at `target` (image up ~ `up`)."""
+def look_at(position: np.ndarray, target: np.ndarray, up: np.ndarray | None = None) -> np.ndarray:
+    """T_base_camera of an OpenCV optical camera at `position` looking at `target` (image up ~ `up`, default +z)."""
+    up = np.array([0.0, 0.0, 1.0]) if up is None else np.asarray(up, float)
     z = np.asarray(target, float) - np.asarray(position, float)
     z /= np.linalg.norm(z)
     x = np.cross(z, up)

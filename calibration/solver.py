@@ -24,7 +24,15 @@ from calibration.camera import CameraIntrinsics, project
 from calibration.closed_form import closed_form
 from calibration.errors import DegenerateDataError, SolverError
 from calibration.transforms import (
-    invert, make_T, rotation_angle, rotation_distance, rotvec_to_matrix, rotvecs_to_matrices, transform_points, check_transform)
+    check_transform,
+    invert,
+    make_T,
+    rotation_angle,
+    rotation_distance,
+    rotvec_to_matrix,
+    rotvecs_to_matrices,
+    transform_points,
+)
 
 
 class View(NamedTuple):

@@ -11,26 +11,25 @@ that standard deviation per axis [px] (so each corner moves by about that much) 
 
 from __future__ import annotations
 
-import io as _io
 import os
 from pathlib import Path
 from typing import NamedTuple
 
 os.environ.setdefault("MUJOCO_GL", "egl")
 
-import cv2  # noqa: E402
-import mujoco  # noqa: E402
-import numpy as np  # noqa: E402
-from dm_control import mjcf  # noqa: E402
-from scipy.optimize import least_squares  # noqa: E402
+import cv2
+import mujoco
+import numpy as np
+from dm_control import mjcf
+from scipy.optimize import least_squares
 
-from calibration.camera import CameraIntrinsics  # noqa: E402
-from calibration.detection import Detector  # noqa: E402
-from calibration.kinematics import FLANGE_SITE, JOINT_NAMES, ZARM_MODEL  # noqa: E402
-from calibration.mujoco_camera import mujoco_camera  # noqa: E402
-from calibration.simulate import random_mounts, random_target_pose  # noqa: E402
-from calibration.targets import Target  # noqa: E402
-from calibration.transforms import invert, make_T, matrix_to_rotvec, xyzw_to_wxyz, matrix_to_quat_xyzw  # noqa: E402
+from calibration.camera import CameraIntrinsics
+from calibration.detection import Detector
+from calibration.kinematics import FLANGE_SITE, JOINT_NAMES, ZARM_MODEL
+from calibration.mujoco_camera import mujoco_camera
+from calibration.simulate import random_mounts, random_target_pose
+from calibration.targets import Target
+from calibration.transforms import invert, make_T, matrix_to_quat_xyzw, matrix_to_rotvec, xyzw_to_wxyz
 
 CAMERA_NAME = "calibration_camera"
 TARGET_BODY = "target"

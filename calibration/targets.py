@@ -16,7 +16,7 @@ detector on rendered images.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any, Union
+from typing import Any
 
 import numpy as np
 
@@ -173,7 +173,7 @@ class CharucoTarget:
         """The board image as OpenCV draws it, with a white margin of `margin_squares` squares."""
         nx, ny = self.squares
         board_img = self.cv_board().generateImage((nx * px_per_square, ny * px_per_square), marginSize=0)
-        pad = int(round(margin_squares * px_per_square))
+        pad = round(margin_squares * px_per_square)
         image = np.pad(board_img, pad, constant_values=255)
         m = 2 * pad / px_per_square * self.square_m
         return TargetTexture(image=image, width_m=nx * self.square_m + m, height_m=ny * self.square_m + m)
@@ -184,7 +184,7 @@ class CharucoTarget:
                 "marker_m": float(self.marker_m), "dictionary": self.dictionary}
 
 
-Target = Union[AprilTagTarget, CharucoTarget]
+Target = AprilTagTarget | CharucoTarget
 
 
 def target_from_dict(data: Any) -> Target:

@@ -159,7 +159,7 @@ def test_import_zarm_envs_and_load_do_not_import_opencv(tmp_path):
     import sys
 
     for code in ("import sys, zarm_envs; assert 'cv2' not in sys.modules; print('ok')",
-                 "import sys, calibration; c = calibration.load; assert 'cv2' not in sys.modules; "
-                 "assert 'scipy' not in sys.modules; print('ok')"):
-        out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+                 ("import sys, calibration; c = calibration.load; assert 'cv2' not in sys.modules; "
+                  "assert 'scipy' not in sys.modules; print('ok')")):
+        out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=False)
         assert out.returncode == 0 and out.stdout.strip() == "ok", out.stderr

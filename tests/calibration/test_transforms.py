@@ -3,8 +3,15 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from calibration.transforms import (
-    check_transform, invert, make_T, matrix_to_quat_xyzw, matrix_to_rotvec, quat_xyzw_to_matrix, rotvec_to_matrix,
-    transform_points)
+    check_transform,
+    invert,
+    make_T,
+    matrix_to_quat_xyzw,
+    matrix_to_rotvec,
+    quat_xyzw_to_matrix,
+    rotvec_to_matrix,
+    transform_points,
+)
 
 vec3 = st.tuples(*[st.floats(-3.1, 3.1)] * 3)
 
