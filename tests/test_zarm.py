@@ -111,7 +111,7 @@ def test_a_5cm_step_is_tracked_within_1mm_by_ik_and_settles_within_2mm():
         env.robot.simulate(env.model, env.data, env.n_substeps)  # hold the target one more control step
         settled.append(np.linalg.norm(env.data.site_xpos[robot._tcp_site] - target))
     assert max(ik_errors) <= 1e-3
-    assert np.median(one_step) <= 2.5e-3 and max(one_step) <= 15e-3  # after one step: regression bound only
+    assert np.median(one_step) <= 1.5e-3 and max(one_step) <= 4e-3  # after one step: regression bound only
     assert max(settled) <= 2e-3, f"p50 {np.median(settled) * 1e3:.2f} mm, max {max(settled) * 1e3:.2f} mm"
 
 
@@ -214,3 +214,18 @@ def test_movel_conversion_rejects_bad_input():
         pose_to_movel([0, 0, 0], [0, 0, 0, 0])
     with pytest.raises(ValueError, match="movel"):
         movel_to_pose([0, 0, 0, np.nan, 0, 0])
+
+
+def test_real_time_mode_holds_the_rated_joint_speeds():
+    env = make("ZArmPush-v0", real_time=True)
+    env.reset(seed=0)
+    rng = np.random.default_rng(0)
+    ratios = []
+    for _ in range(200):
+        *_, info = env.step(rng.uniform(-1, 1, 4))
+        ratios.append(info["joint_speed_ratio"])
+    assert max(ratios) <= 1.0 + 1e-6
+    default = make("ZArmPush-v0")
+    default.reset(seed=0)
+    *_, info = default.step(np.array([1.0, 1.0, 0.0, 0.0]))
+    assert info["joint_speed_ratio"] > 1.0  # a full 5 cm step outruns the arm here; MoveL semantics reach it

@@ -43,6 +43,28 @@ class IKSettings:
     damping: float = 1e-4
 
 
+class StepVelocityLimit(mink.VelocityLimit):
+    """Joint speeds over a whole control step, shared by the IK iterations of that step.
+
+    mink's VelocityLimit bounds each solve_ik call by v_max * dt, so iterating lets the joints move a
+    multiple of what their speed allows in one step. This limit keeps the sum of the iterations'
+    displacements within [-v_max dt, v_max dt]: `used` is the displacement already taken this step.
+    """
+
+    def __init__(self, model: mujoco.MjModel, velocities: dict[str, float]) -> None:
+        super().__init__(model, velocities)
+        self.used = np.zeros(len(self.indices))
+
+    def compute_qp_inequalities(self, configuration: mink.Configuration, dt: float) -> mink.Constraint:
+        if self.projection_matrix is None:
+            return mink.Constraint()
+        budget = dt * self.limit
+        upper = np.maximum(budget - self.used, 0.0)
+        lower = np.maximum(budget + self.used, 0.0)
+        return mink.Constraint(G=np.vstack([self.projection_matrix, -self.projection_matrix]),
+                               h=np.hstack([upper, lower]))
+
+
 class IKResult(NamedTuple):
     """The joint positions that reach the target, and how well they do."""
 
@@ -89,7 +111,6 @@ class CartesianController:
         self.configuration = mink.Configuration(model)
         self._qadr = np.array([model.jnt_qposadr[model.joint(j).id] for j in arm_joints])
         self._tcp = model.site(tcp_site).id
-        self._max_step = np.asarray(max_joint_speeds, dtype=np.float64) * control_dt
 
         self.frame_task = mink.FrameTask(
             tcp_site, "site", position_cost=1.0, orientation_cost=settings.orientation_cost, lm_damping=1.0
@@ -100,9 +121,11 @@ class CartesianController:
         self.posture_task.set_target(q_posture)
         self.tasks = [self.frame_task, self.posture_task]
 
+        speeds = dict(zip(arm_joints, max_joint_speeds))
+        self.step_velocity_limit = StepVelocityLimit(model, speeds)
+        self.iteration_velocity_limit = mink.VelocityLimit(model, speeds)
         self.limits: list[mink.Limit] = [
-            mink.ConfigurationLimit(model, gain=0.95, min_distance_from_limits=settings.joint_margin),
-            mink.VelocityLimit(model, dict(zip(arm_joints, max_joint_speeds))),
+            mink.ConfigurationLimit(model, gain=0.95, min_distance_from_limits=settings.joint_margin)
         ]
         if guarded_geoms and obstacle_geoms:
             self.limits.append(
@@ -127,7 +150,7 @@ class CartesianController:
         target_pos: np.ndarray,
         target_quat: np.ndarray,
         max_iterations: int | None = None,
-        limit_speed: bool = False,
+        speed_limit: str = "iteration",
         tolerance: float | None = None,
     ) -> IKResult:
         """Joint positions that bring the TCP to (`target_pos` [m], `target_quat` wxyz).
@@ -137,7 +160,9 @@ class CartesianController:
             target_pos: TCP target position [m, model frame].
             target_quat: TCP target orientation, unit quaternion (w, x, y, z).
             max_iterations: overrides the settings' cap (e.g. for a start pose far from the seed).
-            limit_speed: clip the total joint motion to the joint speeds over one control step.
+            speed_limit: "iteration" bounds each solve_ik call by the joint speeds over one control step
+                (mink's VelocityLimit, so a call may move a few times that); "step" bounds the whole call
+                (the target is then not reached when the arm is too slow for it); "none" for a start pose.
             tolerance: overrides the settings' tolerance [m].
         """
         s = self.settings
@@ -151,20 +176,24 @@ class CartesianController:
         iterations = 0
         cap = s.max_iterations if max_iterations is None else max_iterations
         tol = s.tolerance if tolerance is None else tolerance
+        if speed_limit not in ("iteration", "step", "none"):
+            raise ValueError(f"speed_limit must be 'iteration', 'step' or 'none', got {speed_limit!r}")
+        velocity_limit = {"iteration": [self.iteration_velocity_limit], "step": [self.step_velocity_limit]}
+        limits = self.limits + velocity_limit.get(speed_limit, [])
+        q_seed = np.asarray(q_seed, dtype=np.float64)
+        self.step_velocity_limit.used[:] = 0.0
         while error >= tol and iterations < cap:
             try:
                 velocity = mink.solve_ik(
-                    self.configuration, self.tasks, self.control_dt, "daqp", damping=s.damping, limits=self.limits
+                    self.configuration, self.tasks, self.control_dt, "daqp", damping=s.damping, limits=limits
                 )
             except mink.NoSolutionFound:  # infeasible limits (e.g. seeded in contact): keep the best so far
                 break
             self.configuration.integrate_inplace(velocity, self.control_dt)
+            self.step_velocity_limit.used[:] = self.configuration.q[self._qadr] - q_seed
             iterations += 1
-            error = float(np.linalg.norm(data.site_xpos[self._tcp] - target_pos))
+            previous, error = error, float(np.linalg.norm(data.site_xpos[self._tcp] - target_pos))
+            if previous - error < 1e-5:  # no progress: a limit holds the TCP back
+                break
         q = self.configuration.q[self._qadr].copy()
-        if limit_speed:
-            step = q - q_seed
-            if np.any(np.abs(step) > self._max_step):
-                q = q_seed + np.clip(step, -self._max_step, self._max_step)
-                error = float(np.linalg.norm(self.tcp_position(q) - target_pos))
         return IKResult(q=q, position_error=error, iterations=iterations)

@@ -60,10 +60,11 @@ def pick_and_place_action(obs: dict[str, np.ndarray]) -> np.ndarray:
     rel = cube - grip
     width = fingers.sum()
     near = np.linalg.norm(rel[:2]) < 0.01 and abs(rel[2]) < 0.008
-    # Closed on the cube: the finger travel (0 = shut) stops at or below the cube's width.
-    closed = width < 2 * _CUBE_HALF + 0.004 and np.abs(o[23:25]).max() < 0.001
-    if closed and np.linalg.norm(rel) < 0.03:
-        return _move(grip, goal, -1.0, speed=0.4)  # holding: carry to the goal, gently
+    # Holding: the fingers (travel 0 = shut) have closed to about the cube's width, around the cube.
+    holding = 0.6 * 2 * _CUBE_HALF < width < 2 * _CUBE_HALF + 0.002 and np.linalg.norm(rel) < 0.03
+    if holding:
+        # Carry to the goal, gently (a jerk at full speed makes the heavy cube slip out).
+        return _move(grip, goal, -1.0, speed=0.4 if cube[2] > _CUBE_HALF + 0.02 else 0.2)
     if near:
         return _move(grip, grip, -1.0)  # close on the cube
     if np.linalg.norm(rel[:2]) > 0.01:

@@ -109,12 +109,12 @@
     <position class="size_small" name="actuator4" joint="joint4" ctrlrange="-4.6251 1.4835"/>
     <position class="size_small" name="actuator5" joint="joint5" ctrlrange="-3.0543 3.0543"/>
     <position class="size_small" name="actuator6" joint="joint6" ctrlrange="-3.0543 3.0543"/>
-    <velocity class="size_large_velocity" name="velocity1" joint="joint1" ctrlrange="-3.15 3.15"/>
-    <velocity class="size_large_velocity" name="velocity2" joint="joint2" ctrlrange="-3.15 3.15"/>
-    <velocity class="size_large_velocity" name="velocity3" joint="joint3" ctrlrange="-3.15 3.15"/>
-    <velocity class="size_small_velocity" name="velocity4" joint="joint4" ctrlrange="-3.2 3.2"/>
-    <velocity class="size_small_velocity" name="velocity5" joint="joint5" ctrlrange="-3.2 3.2"/>
-    <velocity class="size_small_velocity" name="velocity6" joint="joint6" ctrlrange="-3.2 3.2"/>
+    <velocity class="size_large_velocity" name="velocity1" joint="joint1"/>
+    <velocity class="size_large_velocity" name="velocity2" joint="joint2"/>
+    <velocity class="size_large_velocity" name="velocity3" joint="joint3"/>
+    <velocity class="size_small_velocity" name="velocity4" joint="joint4"/>
+    <velocity class="size_small_velocity" name="velocity5" joint="joint5"/>
+    <velocity class="size_small_velocity" name="velocity6" joint="joint6"/>
   </actuator>
 
   <keyframe>

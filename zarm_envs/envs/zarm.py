@@ -52,6 +52,7 @@ class ZArmEnv(RobotTaskEnv):
         camera_id: a camera index (-1 is MuJoCo's free camera).
         calibration: path of a `calibration.yaml` (zarm-calibrate fit); the `rgbd` camera is placed at its
             T_base_camera with its intrinsics. Without it, `rgbd` sits at a default pose.
+        real_time: hold the joints to their rated speeds within each 40 ms step (see `ZArmS622`).
     """
 
     def __init__(
@@ -64,14 +65,19 @@ class ZArmEnv(RobotTaskEnv):
         camera_name: str | None = None,
         camera_id: int | None = None,
         calibration: str | None = None,
+        real_time: bool = False,
     ) -> None:
         if task not in START_TCP:
             raise ValueError(f"unknown task {task!r}; choose one of {sorted(START_TCP)}")
-        EzPickle.__init__(self, task, reward_type, render_mode, width, height, camera_name, camera_id, calibration)
+        EzPickle.__init__(
+            self, task, reward_type, render_mode, width, height, camera_name, camera_id, calibration, real_time
+        )
         scene = TabletopScene(ZARM_TABLE)
         add_rgbd_camera(scene, calibration)
         super().__init__(
-            robot=ZArmS622(start_tcp=START_TCP[task], workspace_low=WORKSPACE_LOW, workspace_high=WORKSPACE_HIGH),
+            robot=ZArmS622(
+                start_tcp=START_TCP[task], workspace_low=WORKSPACE_LOW, workspace_high=WORKSPACE_HIGH, real_time=real_time
+            ),
             task=make_task(task, reward_type),
             scene=scene,
             render_mode=render_mode,

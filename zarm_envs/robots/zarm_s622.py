@@ -75,6 +75,9 @@ class ZArmS622(Robot):
         workspace_low, workspace_high: the box [m, base frame] TCP targets are clipped to.
         tcp_quat: fixed TCP orientation (w, x, y, z); tool axis down by default.
         control_dt: duration of one env step [s]; the joint speeds bound the joint motion per step.
+        real_time: hold the joints to their rated speeds over each step (the TCP then lags behind
+            targets the real arm could not reach in `control_dt`). Off by default: each step reaches
+            its target, as a MoveL executes at its own pace on the real arm.
         ik: IK tolerances and weights.
     """
 
@@ -92,6 +95,7 @@ class ZArmS622(Robot):
         workspace_high: tuple[float, float, float],
         tcp_quat: tuple[float, float, float, float] = tuple(TCP_DOWN_QUAT),
         control_dt: float = 0.04,
+        real_time: bool = False,
         ik: IKSettings = IKSettings(),
     ) -> None:
         self.start_tcp = np.asarray(start_tcp, dtype=np.float64)
@@ -103,7 +107,7 @@ class ZArmS622(Robot):
         self.tcp_quat = quat
         if not (np.all(self.start_tcp >= self.workspace_low) and np.all(self.start_tcp <= self.workspace_high)):
             raise ValueError(f"start_tcp {self.start_tcp} lies outside the workspace box")
-        self.ik_settings, self.control_dt = ik, control_dt
+        self.ik_settings, self.control_dt, self.real_time = ik, control_dt, real_time
         self.block_gripper = True
         self.last_ik: IKResult | None = None
         self.last_target = self.start_tcp.copy()
@@ -121,6 +125,7 @@ class ZArmS622(Robot):
         self._arm_act = np.array([model.actuator(f"{ARM}/actuator{i}").id for i in range(1, 7)])
         self._arm_vel_act = np.array([model.actuator(f"{ARM}/velocity{i}").id for i in range(1, 7)])
         self._q_start_of_step = np.zeros(6)
+        self._q_step_origin = np.zeros(6)
         fingers = [f"{ARM}/{GRIPPER}/{side}_finger" for side in ("right", "left")]
         self._finger_qpos = np.array([model.jnt_qposadr[model.joint(f).id] for f in fingers])
         self._finger_act = np.array([model.actuator(f"{ARM}/{GRIPPER}/fingers").id])
@@ -150,7 +155,7 @@ class ZArmS622(Robot):
     def start_joint_positions(self) -> np.ndarray:
         """Arm joint positions [rad] that put the TCP at `start_tcp` with the fixed orientation."""
         result = self.controller.solve(
-            HOME, self.start_tcp, self.tcp_quat, max_iterations=200, limit_speed=False, tolerance=1e-6
+            HOME, self.start_tcp, self.tcp_quat, max_iterations=200, speed_limit="none", tolerance=1e-6
         )
         if result.position_error > 1e-4:
             raise ValueError(f"start_tcp {self.start_tcp} is not reachable (IK error {result.position_error:.4f} m)")
@@ -168,6 +173,7 @@ class ZArmS622(Robot):
 
     def reset(self, model: mujoco.MjModel, data: mujoco.MjData) -> None:
         self._q_start_of_step = data.ctrl[self._arm_act].copy()
+        self._q_step_origin = self._q_start_of_step.copy()
         self.last_ik = None
         self.last_target = self.start_tcp.copy()
 
@@ -175,9 +181,11 @@ class ZArmS622(Robot):
         # As the Fetch tasks: the target is the current TCP shifted by the delta, clipped to the workspace.
         target = (data.site_xpos[self._tcp_site] + displacement).clip(self.workspace_low, self.workspace_high)
         # Seed from the commanded joints (data.ctrl), not the measured ones.
-        self.last_ik = self.controller.solve(data.ctrl[self._arm_act], target, self.tcp_quat)
+        speed_limit = "step" if self.real_time else "iteration"
+        self.last_ik = self.controller.solve(data.ctrl[self._arm_act], target, self.tcp_quat, speed_limit=speed_limit)
         self.last_target = target
         self._q_start_of_step = data.ctrl[self._arm_act].copy()
+        self._q_step_origin = self._q_start_of_step.copy()
         data.ctrl[self._arm_act] = self.last_ik.q  # `simulate` streams the way there
         if not self.block_gripper:
             # As Fetch's gripper: the set-point moves from the current travel, so holding -1 squeezes.
@@ -202,6 +210,11 @@ class ZArmS622(Robot):
             done += n
         self._q_start_of_step = q1
 
+    def _speed_ratio(self, data: mujoco.MjData) -> float:
+        """Largest joint motion of the last step over what the joint's rated speed allows in one step."""
+        step = np.abs(data.ctrl[self._arm_act] - self._q_step_origin)
+        return float(np.max(step / (np.asarray(MAX_JOINT_SPEEDS) * self.control_dt)))
+
     def info(self, data: mujoco.MjData) -> dict[str, Any]:
         """Joint positions, the commanded TCP pose (m + wxyz, and MoveL mm + ZYX deg), the IK residual."""
         ik = self.last_ik
@@ -213,4 +226,5 @@ class ZArmS622(Robot):
             "movel_pose": pose_to_movel(self.last_target, self.tcp_quat),
             "ik_residual": 0.0 if ik is None else ik.position_error,
             "ik_iterations": 0 if ik is None else ik.iterations,
+            "joint_speed_ratio": self._speed_ratio(data),
         }
