@@ -88,6 +88,9 @@ class CartesianController:
         guarded_geoms: geoms kept away from `obstacle_geoms` (names).
         obstacle_geoms: names of the obstacle geoms.
         settings: tolerances and weights.
+        collision_free_above: TCP height [m] above which no guarded geom can come within the detection
+            distance of an obstacle; the collision limit is skipped while the TCP and its target are
+            higher (None: always evaluated).
     """
 
     def __init__(
@@ -101,6 +104,7 @@ class CartesianController:
         guarded_geoms: Sequence[str] = (),
         obstacle_geoms: Sequence[str] = (),
         settings: IKSettings = IKSettings(),
+        collision_free_above: float | None = None,
     ) -> None:
         if len(max_joint_speeds) != len(arm_joints) or len(posture) != len(arm_joints):
             raise ValueError(
@@ -127,8 +131,10 @@ class CartesianController:
         self.limits: list[mink.Limit] = [
             mink.ConfigurationLimit(model, gain=0.95, min_distance_from_limits=settings.joint_margin)
         ]
+        self.collision_free_above = collision_free_above
+        self.collision_limit: list[mink.Limit] = []
         if guarded_geoms and obstacle_geoms:
-            self.limits.append(
+            self.collision_limit.append(
                 mink.CollisionAvoidanceLimit(
                     model,
                     geom_pairs=[(list(guarded_geoms), list(obstacle_geoms))],
@@ -180,6 +186,9 @@ class CartesianController:
             raise ValueError(f"speed_limit must be 'iteration', 'step' or 'none', got {speed_limit!r}")
         velocity_limit = {"iteration": [self.iteration_velocity_limit], "step": [self.step_velocity_limit]}
         limits = self.limits + velocity_limit.get(speed_limit, [])
+        low = min(float(data.site_xpos[self._tcp][2]), float(target_pos[2]))
+        if self.collision_free_above is None or low <= self.collision_free_above:
+            limits = limits + self.collision_limit
         q_seed = np.asarray(q_seed, dtype=np.float64)
         self.step_velocity_limit.used[:] = 0.0
         while error >= tol and iterations < cap:

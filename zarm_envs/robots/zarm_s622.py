@@ -105,6 +105,7 @@ class ZArmS622(Robot):
         if quat.shape != (4,) or not np.isclose(np.linalg.norm(quat), 1.0, atol=1e-6):
             raise ValueError(f"tcp_quat must be a unit quaternion (w, x, y, z), got {tcp_quat!r}")
         self.tcp_quat = quat
+        self._movel_angles = pose_to_movel(np.zeros(3), quat)[3:]  # the orientation is fixed
         if not (np.all(self.start_tcp >= self.workspace_low) and np.all(self.start_tcp <= self.workspace_high)):
             raise ValueError(f"start_tcp {self.start_tcp} lies outside the workspace box")
         self.ik_settings, self.control_dt, self.real_time = ik, control_dt, real_time
@@ -139,7 +140,7 @@ class ZArmS622(Robot):
         ik_model = ik_scene.compile()
         guarded = _collision_geoms(ik_model, tuple(f"{ARM}/{GRIPPER}/{b}" for b in _GUARDED))
         guarded += _collision_geoms(ik_model, (f"{ARM}/wrist2", f"{ARM}/wrist3"))
-        return CartesianController(
+        controller = CartesianController(
             ik_model,
             tcp_site=f"{ARM}/{GRIPPER}/tcp",
             arm_joints=ARM_JOINTS,
@@ -150,11 +151,31 @@ class ZArmS622(Robot):
             obstacle_geoms=["table_top"],
             settings=self.ik_settings,
         )
+        controller.collision_free_above = self._collision_free_height(controller, guarded)
+        return controller
+
+    def _collision_free_height(self, controller: CartesianController, guarded: list[str]) -> float:
+        """TCP height above which no guarded geom reaches the collision detection band over the table.
+
+        With the fixed tool orientation the gripper hangs the same way everywhere: its geoms' bounding
+        spheres at the start pose give their lowest point relative to the TCP.
+        """
+        q = self.start_joint_positions_with(controller)
+        tcp_z = controller.tcp_position(q)[2]
+        model, data = controller.model, controller.configuration.data
+        lowest = min(data.geom_xpos[model.geom(g).id][2] - model.geom_rbound[model.geom(g).id] for g in guarded)
+        reach_below_tcp = max(0.0, tcp_z - lowest)
+        margin = self.ik_settings.collision_detection_distance + 0.01
+        return self._table.top_z + reach_below_tcp + margin
 
     # ------------------------------------------------------------------ episode
     def start_joint_positions(self) -> np.ndarray:
         """Arm joint positions [rad] that put the TCP at `start_tcp` with the fixed orientation."""
-        result = self.controller.solve(
+        return self.start_joint_positions_with(self.controller)
+
+    def start_joint_positions_with(self, controller: CartesianController) -> np.ndarray:
+        """`start_joint_positions` solved by the given controller."""
+        result = controller.solve(
             HOME, self.start_tcp, self.tcp_quat, max_iterations=200, speed_limit="none", tolerance=1e-6
         )
         if result.position_error > 1e-4:
@@ -223,7 +244,7 @@ class ZArmS622(Robot):
             "joint_cmd": data.ctrl[self._arm_act].copy(),
             "tcp_target_pos": self.last_target.copy(),
             "tcp_target_quat": self.tcp_quat.copy(),
-            "movel_pose": pose_to_movel(self.last_target, self.tcp_quat),
+            "movel_pose": np.concatenate([self.last_target * 1000.0, self._movel_angles]),
             "ik_residual": 0.0 if ik is None else ik.position_error,
             "ik_iterations": 0 if ik is None else ik.iterations,
             "joint_speed_ratio": self._speed_ratio(data),
