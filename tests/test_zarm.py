@@ -229,3 +229,39 @@ def test_real_time_mode_holds_the_rated_joint_speeds():
     default.reset(seed=0)
     *_, info = default.step(np.array([1.0, 1.0, 0.0, 0.0]))
     assert info["joint_speed_ratio"] > 1.0  # a full 5 cm step outruns the arm here; MoveL semantics reach it
+
+
+def test_calibration_file_places_the_rgbd_camera(tmp_path):
+    yaml = pytest.importorskip("yaml")
+    pytest.importorskip("calibration")
+    # Camera 0.9 m from the task centre, looking at it (OpenCV optical frame: z forward, y down).
+    eye, centre = np.array([-0.30, -0.85, 0.45]), np.array([-0.30, 0.0, 0.0])
+    z = (centre - eye) / np.linalg.norm(centre - eye)
+    x = np.cross(z, [0, 0, 1.0])
+    x /= np.linalg.norm(x)
+    T = np.eye(4)
+    T[:3, :3], T[:3, 3] = np.column_stack([x, np.cross(z, x), z]), eye
+    K = [[600.0, 0, 330.5], [0, 600.0, 236.0], [0, 0, 1]]
+    content = {
+        "T_base_camera": {"matrix": T.tolist()}, "T_flange_target": {"matrix": np.eye(4).tolist()},
+        "camera": {"width": 640, "height": 480, "K": K, "D": [0, 0, 0, 0, 0]},
+    }
+    path = tmp_path / "calibration.yaml"
+    path.write_text(yaml.safe_dump(content))
+    env = make("ZArmReach-v0", calibration=str(path), render_mode="rgb_array", camera_name="rgbd",
+               width=640, height=480)
+    env.reset(seed=0)
+    m, d = env.unwrapped.model, env.unwrapped.data
+    cam = m.camera("rgbd").id
+    np.testing.assert_allclose(d.cam_xpos[cam], eye, atol=1e-9)
+    R_cv = d.cam_xmat[cam].reshape(3, 3) @ np.diag([1.0, -1.0, -1.0])
+    np.testing.assert_allclose(R_cv, T[:3, :3], atol=1e-9)
+    # The goal marker's projection through K lands on the rendered marker.
+    goal = env.unwrapped.goal
+    p = T[:3, :3].T @ (goal - eye)
+    u, v = K[0][0] * p[0] / p[2] + K[0][2], K[1][1] * p[1] / p[2] + K[1][2]
+    image = env.render().astype(float)
+    red = (image[..., 0] > 150) & (image[..., 1] < 80) & (image[..., 2] < 80)
+    assert red.any(), "goal marker not visible"
+    rows, cols = np.nonzero(red)
+    assert abs(cols.mean() - u) < 3 and abs(rows.mean() - v) < 3, (cols.mean(), rows.mean(), u, v)

@@ -99,4 +99,5 @@ def add_rgbd_camera(scene: TabletopScene, calibration: str | None) -> None:
         return
     from calibration import load  # optional extra: opencv, scipy, pyyaml
 
-    scene.root.worldbody.add("camera", name="rgbd", **load(calibration).mujoco_camera())
+    # The base frame is the world frame, so T_base_camera places the camera directly in the world body.
+    scene.root.worldbody.add("camera", name="rgbd", **load(calibration).mujoco_camera().mjcf_attributes())
