@@ -103,6 +103,11 @@ class Agent(ABC):
         """Restore ``extra_state()``."""
 
 
+def adam(params, lr: float) -> torch.optim.Optimizer:
+    """Adam with the fused kernel (several times faster than the default per-tensor loop on CPU)."""
+    return torch.optim.Adam(params, lr=lr, fused=True)
+
+
 def frozen(module: nn.Module):
     """Context manager: no parameter gradients for ``module`` (the actor loss backpropagates through it)."""
     return _Frozen(module)

@@ -8,7 +8,7 @@ import numpy as np
 import torch
 from torch import nn
 
-from zarm_envs.trainer.agents.base import Agent, frozen
+from zarm_envs.trainer.agents.base import Agent, adam, frozen
 from zarm_envs.trainer.config import TrainConfig
 from zarm_envs.trainer.networks import Critic, DeterministicActor
 
@@ -22,8 +22,8 @@ class DDPG(Agent):
         self.critic = Critic(in_dim, action_dim, cfg.hidden, max_action).to(self.device)
         self.actor_target = copy.deepcopy(self.actor)
         self.critic_target = copy.deepcopy(self.critic)
-        self.actor_opt = torch.optim.Adam(self.actor.parameters(), lr=cfg.lr_actor)
-        self.critic_opt = torch.optim.Adam(self.critic.parameters(), lr=cfg.lr_critic)
+        self.actor_opt = adam(self.actor.parameters(), lr=cfg.lr_actor)
+        self.critic_opt = adam(self.critic.parameters(), lr=cfg.lr_critic)
 
     def act(self, x: np.ndarray, explore: bool, rng: np.random.Generator) -> np.ndarray:
         with torch.no_grad():

@@ -9,7 +9,7 @@ import numpy as np
 import torch
 from torch import nn
 
-from zarm_envs.trainer.agents.base import Agent, frozen
+from zarm_envs.trainer.agents.base import Agent, adam, frozen
 from zarm_envs.trainer.config import TrainConfig
 from zarm_envs.trainer.networks import Critic, GaussianActor
 
@@ -27,14 +27,14 @@ class SAC(Agent):
         self.critic2 = Critic(in_dim, action_dim, cfg.hidden, max_action).to(self.device)
         self.critic1_target = copy.deepcopy(self.critic1)
         self.critic2_target = copy.deepcopy(self.critic2)
-        self.actor_opt = torch.optim.Adam(self.actor.parameters(), lr=cfg.lr_actor)
+        self.actor_opt = adam(self.actor.parameters(), lr=cfg.lr_actor)
         critic_params = list(self.critic1.parameters()) + list(self.critic2.parameters())
-        self.critic_opt = torch.optim.Adam(critic_params, lr=cfg.lr_critic)
+        self.critic_opt = adam(critic_params, lr=cfg.lr_critic)
         self.tune_alpha = cfg.sac_alpha <= 0
         self.target_entropy = -float(action_dim)
         start = 0.02 if self.tune_alpha else cfg.sac_alpha
         self.log_alpha = torch.tensor(math.log(start), device=self.device, requires_grad=self.tune_alpha)
-        self.alpha_opt = torch.optim.Adam([self.log_alpha], lr=cfg.lr_actor) if self.tune_alpha else None
+        self.alpha_opt = adam([self.log_alpha], lr=cfg.lr_actor) if self.tune_alpha else None
 
     @property
     def alpha(self) -> float:

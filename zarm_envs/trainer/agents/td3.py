@@ -8,7 +8,7 @@ import numpy as np
 import torch
 from torch import nn
 
-from zarm_envs.trainer.agents.base import Agent, frozen
+from zarm_envs.trainer.agents.base import Agent, adam, frozen
 from zarm_envs.trainer.config import TrainConfig
 from zarm_envs.trainer.networks import Critic, DeterministicActor
 
@@ -24,9 +24,9 @@ class TD3(Agent):
         self.actor_target = copy.deepcopy(self.actor)
         self.critic1_target = copy.deepcopy(self.critic1)
         self.critic2_target = copy.deepcopy(self.critic2)
-        self.actor_opt = torch.optim.Adam(self.actor.parameters(), lr=cfg.lr_actor)
+        self.actor_opt = adam(self.actor.parameters(), lr=cfg.lr_actor)
         critic_params = list(self.critic1.parameters()) + list(self.critic2.parameters())
-        self.critic_opt = torch.optim.Adam(critic_params, lr=cfg.lr_critic)
+        self.critic_opt = adam(critic_params, lr=cfg.lr_critic)
         self._last_actor_loss = 0.0
 
     def act(self, x: np.ndarray, explore: bool, rng: np.random.Generator) -> np.ndarray:
