@@ -39,6 +39,8 @@ def calibrate(folder: str | Path, options: FitOptions | None = None) -> tuple[Fi
              for d in detected if d.detection.ok]
     dropped = [(d.row.image, d.detection.reason) for d in detected if not d.detection.ok]
     result = fit(views, dataset.camera, options, dropped=dropped)
+    order = {d.row.image: i for i, d in enumerate(detected)}
+    result.views.sort(key=lambda v: order.get(v.name, len(order)))  # back to the CSV's row order
     if dropped:
         result.warnings.insert(0, f"{len(dropped)} view(s) dropped at detection: "
                                + "; ".join(f"{n}: {r}" for n, r in dropped))
