@@ -76,3 +76,35 @@ def test_cli_errors_name_the_file(tmp_path, capsys):
     assert main(["fit", str(tmp_path)]) == 1
     err = capsys.readouterr().err
     assert err.startswith("zarm-calibrate: error: ") and "camera.yaml: file not found" in err
+
+
+def test_detect_through_a_calibration_and_strict_exit_status(tmp_path, capsys):
+    """`detect --calibration` reprojects through the fit; `fit --strict` exits 3 when a view was dropped."""
+    import cv2
+
+    from .conftest import TAG
+    from .dataset import make_dataset
+
+    folder = tmp_path / "tag"
+    make_dataset(folder, TAG, n_views=8, seed=4)
+    cv2.imwrite(str(folder / "images" / "005.png"), np.full((480, 640), 128, np.uint8))  # no tag in this view
+    assert main(["fit", str(folder), "-o", str(folder / "c.yaml"), "--strict"]) == 3
+    err = capsys.readouterr().err
+    assert "warning: 1 view(s) dropped at detection: images/005.png: tag tag36h11 id 0 not found" in err
+    views = yaml.safe_load((folder / "c.yaml").read_text())["views"]
+    assert [v["image"] for v in views] == [f"images/{i:03d}.png" for i in range(8)]
+    assert views[5]["used"] is False and views[5]["reason"] == "tag tag36h11 id 0 not found"
+    assert main(["detect", str(folder), "--calibration", str(folder / "c.yaml"), "-o", str(tmp_path / "ov")]) == 0
+    assert len(list((tmp_path / "ov").glob("*_overlay.png"))) == 8
+    assert "images/005.png: dropped: tag tag36h11 id 0 not found" in capsys.readouterr().out
+
+
+def test_load_names_a_malformed_calibration_file(tmp_path):
+    path = tmp_path / "calibration.yaml"
+    path.write_text("T_base_camera: {matrix: [[1, 0], [0, 1]]}\ncamera: {K: [[1,0,0],[0,1,0],[0,0,1]], D: [0,0,0,0,0], "
+                    "width: 4, height: 3}\nT_flange_target: {matrix: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]}\n")
+    with pytest.raises(calibration.DatasetError, match=r"calibration.yaml: T_base_camera must be 4x4, got shape \(2, 2\)"):
+        calibration.load(path)
+    path.write_text("format: something else\n")
+    with pytest.raises(calibration.DatasetError, match=r"calibration.yaml: not a calibration file"):
+        calibration.load(path)
