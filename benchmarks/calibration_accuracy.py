@@ -1,6 +1,6 @@
 """Calibration accuracy: our joint reprojection fit vs every OpenCV closed form, on the same seeded data.
 
-    python benchmarks/calibration_accuracy.py [--trials 100] [--out benchmarks/calibration_accuracy.md]
+    python benchmarks/calibration_accuracy.py [--trials 100] [--images] [--out benchmarks/calibration_accuracy.md]
 
 Each trial (seed 2000 + k): a random eye-to-hand setup (`calibration.simulate.random_scenario`: camera about
 0.9 m from the Z-Arm workspace, 640x480, f = 600 px, no distortion; 15 flange poses with the target at
@@ -91,15 +91,72 @@ def run(trials: int) -> tuple[list[str], bool]:
     return lines, ok
 
 
+def run_images(trials: int) -> list[str]:
+    """Same comparison on images: homography renders (calibration.warp: supersampled, blur 0.5 px, grey noise 2)
+    of the target, detected with the package's detectors; mild lens distortion (k1 = -0.1, k2 = 0.05)."""
+    from calibration.camera import CameraIntrinsics
+    from calibration.detection import Detector
+    from calibration.solver import View
+    from calibration.transforms import invert
+    from calibration.warp import render_target
+
+    camera = CameraIntrinsics(640, 480, DEFAULT_CAMERA.K, np.array([-0.1, 0.05, 0.0, 0.0, 0.0]))
+    intro = (f"\nImages: {trials} trials per row (seeds 3000..{3000 + trials - 1}), 15 views rendered by homography "
+             "(supersampled, blur 0.5 px, grey noise 2 levels), lens distortion k1 = -0.1, k2 = 0.05, corners from "
+             "the package's detectors (pupil-apriltags - 0.5 px; OpenCV CharucoDetector). No robot pose noise. "
+             "Detected corners here are far less noisy than 0.5 px; informational, not part of the 10x check.\n")
+    lines = [intro,
+             "| target | method | translation median [mm] | p95 [mm] | rotation median [deg] | p95 [deg] |",
+             "|---|---|---|---|---|---|"]
+    for tname, target in list(TARGETS.items())[:2]:
+        detector = Detector(target, camera.K, camera.D)
+        texture = target.texture()
+        errs: dict[str, list[tuple[float, float]]] = {m: [] for m in ("ours", *ALL_METHODS)}
+        for k in range(trials):
+            rng = np.random.default_rng(3000 + k)
+            scenario = random_scenario(rng, target, camera, n_views=15, distance_m=0.9)
+            views = []
+            for i, T_bf in enumerate(scenario.T_base_flange):
+                T_ct = invert(scenario.T_base_camera) @ T_bf @ scenario.T_flange_target
+                d = detector.detect(render_target(texture, T_ct, camera, rng=rng))
+                if d.ok:
+                    views.append(View(f"view{i:02d}", T_bf, d.image_points, d.object_points))
+            result = fit(views, camera, FitOptions(holdout=False))
+            e = transform_error(result.T_base_camera, scenario.T_base_camera)
+            errs["ours"].append((e[0] * 1e3, np.degrees(e[1])))
+            T_ct_est = [solve_pnp(v, camera) for v in views]
+            for m in ALL_METHODS:
+                try:
+                    e = transform_error(closed_form(m, [v.T_base_flange for v in views], T_ct_est)[0],
+                                        scenario.T_base_camera)
+                    errs[m].append((e[0] * 1e3, np.degrees(e[1])))
+                except (cv2.error, SolverError):
+                    errs[m].append((np.inf, np.inf))
+        stats = {m: (np.median(np.asarray(v), axis=0), np.percentile(np.asarray(v), 95, axis=0))
+                 for m, v in errs.items()}
+        best = min(ALL_METHODS, key=lambda m: stats[m][0][0])
+        for m in ("ours", *ALL_METHODS):
+            med, p95 = stats[m]
+            label = "**ours**" if m == "ours" else (f"{m} (best closed form)" if m == best else m)
+            lines.append(f"| {tname} | {label} | {med[0]:.2f} | {p95[0]:.2f} | {med[1]:.3f} | {p95[1]:.3f} |")
+        lines.append(f"| {tname} | ratio best closed form / ours (median) | {stats[best][0][0] / stats['ours'][0][0]:.1f}x "
+                     f"| | {min(stats[c][0][1] for c in ALL_METHODS) / stats['ours'][0][1]:.1f}x | |")
+    return lines
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--trials", type=int, default=100)
     parser.add_argument("--out", type=Path, default=None, help="also write the table to this file")
+    parser.add_argument("--images", action="store_true",
+                        help="also run the comparison on rendered images through the detectors")
     args = parser.parse_args()
     t0 = time.time()
     lines, ok = run(args.trials)
+    if args.images:
+        lines += run_images(args.trials)
     lines.append(f"\n({time.time() - t0:.0f} s; command: python benchmarks/calibration_accuracy.py "
-                 f"--trials {args.trials}; target >= 10x: {'met' if ok else 'NOT met'} in every row)")
+                 f"--trials {args.trials}{' --images' if args.images else ''}; target >= 10x: {'met' if ok else 'NOT met'} in every row)")
     text = "\n".join(lines)
     print(text)
     if args.out:

@@ -163,3 +163,17 @@ def test_import_zarm_envs_and_load_do_not_import_opencv(tmp_path):
                   "assert 'scipy' not in sys.modules; print('ok')")):
         out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=False)
         assert out.returncode == 0 and out.stdout.strip() == "ok", out.stderr
+
+
+def test_distorted_images_through_the_folder_pipeline(tmp_path):
+    """camera.yaml with lens distortion: detection on the raw images, the fit projects through D."""
+    from calibration.camera import CameraIntrinsics
+
+    camera = CameraIntrinsics(640, 480, np.array([[605.0, 0, 318.2], [0, 598.0, 243.9], [0, 0, 1]]),
+                              np.array([-0.12, 0.08, 0.001, -0.0015, 0.0]))
+    folder = tmp_path / "distorted"
+    scenario = make_dataset(folder, BOARD, n_views=10, seed=9, camera=camera)
+    result, _ = calibrate(folder)
+    t, r = transform_error(result.T_base_camera, scenario.T_base_camera)
+    assert t < 1e-3 and np.degrees(r) < 0.05, (t, np.degrees(r))
+    assert result.rms_px < 0.3
