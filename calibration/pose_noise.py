@@ -15,7 +15,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 if TYPE_CHECKING:
-    from calibration.solver import _Problem as Problem
+    from calibration.problem import ReprojectionProblem as Problem
 
 
 def _huber_weights(e: np.ndarray, f_scale: float) -> np.ndarray:

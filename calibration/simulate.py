@@ -12,7 +12,7 @@ from typing import NamedTuple
 import numpy as np
 
 from calibration.camera import CameraIntrinsics
-from calibration.solver import View
+from calibration.problem import View
 from calibration.targets import Target
 from calibration.transforms import invert, make_T, rotvec_to_matrix, transform_points
 

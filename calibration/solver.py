@@ -3,11 +3,8 @@
 Pipeline: per-view PnP (IPPE) -> OpenCV closed forms (PARK, HORAUD, SHAH) as initial guesses -> joint
 robust least squares over both transforms on every corner of every view (scipy `least_squares`, Huber loss)
 -> views whose reprojection RMS is far above the others are rejected and the fit redone -> covariance of
-the parameters from the Jacobian (expected 1-sigma error, pixel noise only) -> leave-one-out hold-out error.
-
-Model of corner j of view i (camera frame OpenCV optical, D the lens distortion):
-
-    u_ij = project(K, D, T_base_camera^-1 @ T_base_flange[i] @ T_flange_target @ P_j)
+the parameters from the Jacobian (expected 1-sigma error) -> leave-one-out hold-out error. The model and the
+refinement are in `calibration.problem`, the optional robot pose noise model in `calibration.pose_noise`.
 """
 
 from __future__ import annotations
@@ -18,37 +15,23 @@ from typing import NamedTuple
 
 import cv2
 import numpy as np
-from scipy.optimize import least_squares
 
-from calibration.camera import CameraIntrinsics, project
+from calibration.camera import CameraIntrinsics
 from calibration.closed_form import closed_form
+from calibration.diagnostics import closed_form_spread, rotation_diversity
 from calibration.errors import DegenerateDataError, SolverError
-from calibration.transforms import (
-    check_transform,
-    invert,
-    make_T,
-    rotation_angle,
-    rotation_distance,
-    rotvec_to_matrix,
-    rotvecs_to_matrices,
-    transform_points,
+from calibration.problem import (
+    ReprojectionProblem,
+    View,
+    per_view_errors,
+    refine,
+    reprojection,
+    reprojection_cost,
+    solve_pnp,
 )
+from calibration.transforms import check_transform, invert
 
-
-class View(NamedTuple):
-    """One usable view: a flange pose and the matched corners.
-
-    Attributes:
-        name: label (the image path in a dataset).
-        T_base_flange: 4x4 flange pose in the base frame [m].
-        image_points: (N, 2) detected corners [px], OpenCV pixel convention, distorted image.
-        object_points: (N, 3) the same corners in the target frame [m].
-    """
-
-    name: str
-    T_base_flange: np.ndarray
-    image_points: np.ndarray
-    object_points: np.ndarray
+__all__ = ["FitOptions", "FitResult", "View", "ViewReport", "fit", "reprojection", "solve_pnp"]
 
 
 @dataclass(frozen=True)
@@ -148,120 +131,6 @@ class FitResult:
         return sum(v.used for v in self.views)
 
 
-def solve_pnp(view: View, camera: CameraIntrinsics) -> np.ndarray:
-    """T_camera_target of one view by IPPE (planar target), refined by Levenberg-Marquardt."""
-    obj = np.ascontiguousarray(view.object_points, np.float64).reshape(-1, 1, 3)
-    img = np.ascontiguousarray(view.image_points, np.float64).reshape(-1, 1, 2)
-    ok, rvec, tvec = cv2.solvePnP(obj, img, camera.K, camera.D, flags=cv2.SOLVEPNP_IPPE)
-    if not ok:
-        raise SolverError(f"PnP failed for view {view.name!r}")
-    rvec, tvec = cv2.solvePnPRefineLM(obj, img, camera.K, camera.D, rvec, tvec)
-    return make_T(cv2.Rodrigues(rvec)[0], tvec)
-
-
-class _Problem:
-    """Stacked corners of several views and the residual function.
-
-    Parameters: x = (w_bc, v_bc, w_ft, v_ft) perturbations of the two transforms (R = exp(w) R0, t = t0 + v).
-    `predict` optionally applies per-view flange pose corrections (see `calibration.pose_noise`).
-    """
-
-    def __init__(self, views: Sequence[View], camera: CameraIntrinsics) -> None:
-        counts = [len(v.image_points) for v in views]
-        self.n_views = len(views)
-        self.view_index = np.repeat(np.arange(len(views)), counts)
-        self.P_target = np.concatenate([np.asarray(v.object_points, float) for v in views])
-        self.uv = np.concatenate([np.asarray(v.image_points, float) for v in views])
-        self.R_bf_views = np.stack([v.T_base_flange[:3, :3] for v in views])
-        self.t_bf_views = np.stack([v.T_base_flange[:3, 3] for v in views])
-        self.R_bf = self.R_bf_views[self.view_index]
-        self.t_bf = self.t_bf_views[self.view_index]
-        self.K, self.D = camera.K, camera.D
-        self.n_params = 12
-
-    @staticmethod
-    def transforms(x: np.ndarray, T0_bc: np.ndarray, T0_ft: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Apply the perturbation x[:12] = (w_bc, v_bc, w_ft, v_ft): R = exp(w) R0, t = t0 + v."""
-        T_bc = make_T(rotvec_to_matrix(x[0:3]) @ T0_bc[:3, :3], T0_bc[:3, 3] + x[3:6])
-        T_ft = make_T(rotvec_to_matrix(x[6:9]) @ T0_ft[:3, :3], T0_ft[:3, 3] + x[9:12])
-        return T_bc, T_ft
-
-    def predict(self, T_bc: np.ndarray, T_ft: np.ndarray, corrections: np.ndarray | None = None) -> np.ndarray:
-        """(N, 2) predicted pixels of every corner (flange poses corrected by `corrections` (n, 6) if given)."""
-        R_bf, t_bf = self.R_bf, self.t_bf
-        if corrections is not None:
-            R_views = rotvecs_to_matrices(corrections[:, :3]) @ self.R_bf_views
-            R_bf = R_views[self.view_index]
-            t_bf = (self.t_bf_views + corrections[:, 3:])[self.view_index]
-        q = self.P_target @ T_ft[:3, :3].T + T_ft[:3, 3]
-        q = np.einsum("nij,nj->ni", R_bf, q) + t_bf
-        p_cam = (q - T_bc[:3, 3]) @ T_bc[:3, :3]
-        return project(p_cam, self.K, self.D)
-
-    def residuals(self, x: np.ndarray, T0_bc: np.ndarray, T0_ft: np.ndarray) -> np.ndarray:
-        return (self.predict(*self.transforms(x, T0_bc, T0_ft)) - self.uv).ravel()
-
-    def jacobian(self, x: np.ndarray, T0_bc: np.ndarray, T0_ft: np.ndarray) -> np.ndarray:
-        """Central-difference Jacobian of the raw (non-robust) residuals."""
-        J = np.empty((self.residuals(x, T0_bc, T0_ft).size, self.n_params))
-        for k in range(self.n_params):
-            h = np.zeros(self.n_params)
-            h[k] = 1e-6
-            J[:, k] = (self.residuals(x + h, T0_bc, T0_ft) - self.residuals(x - h, T0_bc, T0_ft)) / 2e-6
-        return J
-
-
-def _refine(problem: _Problem, T_bc: np.ndarray, T_ft: np.ndarray, options: FitOptions
-            ) -> tuple[np.ndarray, np.ndarray]:
-    """Robust joint least squares from an initial guess; returns the refined (T_base_camera, T_flange_target)."""
-    tol = 1e-15
-    for _ in range(2):  # re-linearise once around the first solution
-        sol = least_squares(problem.residuals, np.zeros(problem.n_params), args=(T_bc, T_ft), method="trf",
-                            loss=options.loss, f_scale=options.f_scale_px, x_scale="jac", ftol=tol, xtol=tol,
-                            gtol=tol, max_nfev=200)
-        if not np.all(np.isfinite(sol.x)):
-            raise SolverError("least-squares refinement produced non-finite parameters")
-        T_bc, T_ft = problem.transforms(sol.x, T_bc, T_ft)
-    return T_bc, T_ft
-
-
-def _per_view_errors(problem: _Problem, T_bc: np.ndarray, T_ft: np.ndarray, n_views: int
-                     ) -> tuple[np.ndarray, np.ndarray]:
-    err = np.linalg.norm(problem.predict(T_bc, T_ft) - problem.uv, axis=1)
-    rms = np.array([np.sqrt(np.mean(err[problem.view_index == i] ** 2)) for i in range(n_views)])
-    mx = np.array([err[problem.view_index == i].max() for i in range(n_views)])
-    return rms, mx
-
-
-def _reprojection_cost(problem: _Problem, T_bc: np.ndarray, T_ft: np.ndarray, f_scale: float) -> float:
-    r = np.linalg.norm(problem.predict(T_bc, T_ft) - problem.uv, axis=1)
-    r = np.where(np.isfinite(r), r, 1e9)
-    return float(np.sum(np.where(r < f_scale, 0.5 * r**2, f_scale * (r - 0.5 * f_scale))))
-
-
-def rotation_diversity(T_base_flange: Sequence[np.ndarray]) -> tuple[float, float]:
-    """Largest rotation between two flange poses [deg], and how non-parallel the relative rotation axes are.
-
-    Returns:
-        (max_pairwise_deg, axis_spread): axis_spread is the ratio of the second to the first singular value
-        of the stacked unit axes of all relative rotations above 5 deg (0: all about one axis).
-    """
-    Rs = [T[:3, :3] for T in T_base_flange]
-    best, axes = 0.0, []
-    for i in range(len(Rs)):
-        for j in range(i + 1, len(Rs)):
-            R_rel = Rs[i].T @ Rs[j]
-            ang = rotation_angle(R_rel)
-            best = max(best, ang)
-            if ang > np.radians(5.0):
-                w = cv2.Rodrigues(R_rel)[0].ravel()
-                axes.append(w / np.linalg.norm(w))
-    if len(axes) < 2:
-        return float(np.degrees(best)), 0.0
-    s = np.linalg.svd(np.asarray(axes), compute_uv=False)
-    return float(np.degrees(best)), float(s[1] / s[0])
-
-
 def fit(views: Sequence[View], camera: CameraIntrinsics, options: FitOptions | None = None,
         dropped: Sequence[tuple[str, str]] = ()) -> FitResult:
     """Fit T_base_camera and T_flange_target to the views.
@@ -296,7 +165,7 @@ def fit(views: Sequence[View], camera: CameraIntrinsics, options: FitOptions | N
 
     T_ct = [solve_pnp(v, camera) for v in views]
     T_bf = [v.T_base_flange for v in views]
-    problem = _Problem(views, camera)
+    problem = ReprojectionProblem(views, camera)
     candidates: dict[str, tuple[np.ndarray, np.ndarray]] = {}
     for method in dict.fromkeys((*options.initial_methods, *options.spread_methods)):
         try:
@@ -308,15 +177,15 @@ def fit(views: Sequence[View], camera: CameraIntrinsics, options: FitOptions | N
             candidates[method] = (T_bc0, T_ft0)
     if not candidates:  # degenerate motion: start from the first view with the target on the flange origin
         candidates["FIRST_VIEW"] = (T_bf[0] @ invert(T_ct[0]), np.eye(4))
-    spread_mm, spread_deg = _spread([candidates[m][0] for m in options.spread_methods if m in candidates])
+    spread_mm, spread_deg = closed_form_spread([candidates[m][0] for m in options.spread_methods if m in candidates])
     starts = [m for m in options.initial_methods if m in candidates] or list(candidates)
-    initial = min(starts, key=lambda m: _reprojection_cost(problem, *candidates[m], options.f_scale_px))
-    T_bc, T_ft = _refine(problem, *candidates[initial], options)
+    initial = min(starts, key=lambda m: reprojection_cost(problem, *candidates[m], options.f_scale_px))
+    T_bc, T_ft = refine(problem, *candidates[initial], options.loss, options.f_scale_px)
 
     used = np.ones(len(views), bool)
     reasons = [""] * len(views)
     for _ in range(options.max_outlier_rounds):
-        rms, _mx = _per_view_errors(problem, T_bc, T_ft, len(views))
+        rms, _mx = per_view_errors(problem, T_bc, T_ft, len(views))
         threshold = max(options.outlier_factor * float(np.median(rms[used])), options.outlier_min_px)
         bad = [i for i in np.argsort(-rms) if used[i] and rms[i] > threshold]
         bad = bad[: max(0, int(used.sum()) - options.min_views)]
@@ -325,8 +194,8 @@ def fit(views: Sequence[View], camera: CameraIntrinsics, options: FitOptions | N
         for i in bad:
             used[i] = False
             reasons[i] = f"outlier: reprojection RMS {rms[i]:.2f} px > {threshold:.2f} px"
-        sub = _Problem([v for v, u in zip(views, used) if u], camera)
-        T_bc, T_ft = _refine(sub, T_bc, T_ft, options)
+        sub = ReprojectionProblem([v for v, u in zip(views, used) if u], camera)
+        T_bc, T_ft = refine(sub, T_bc, T_ft, options.loss, options.f_scale_px)
     if (~used).any():
         warnings.append(f"{int((~used).sum())} outlier view(s) rejected: "
                         + ", ".join(views[i].name for i in np.flatnonzero(~used)))
@@ -337,18 +206,18 @@ def fit(views: Sequence[View], camera: CameraIntrinsics, options: FitOptions | N
         # errors in variables; prior rows in pixel-equivalent units s_px / sigma, s_px from the exact-pose fit
         from calibration.pose_noise import refine_with_pose_noise
 
-        plain = _Problem(kept, camera)
+        plain = ReprojectionProblem(kept, camera)
         s_px = max(float(np.sqrt(np.mean((plain.predict(T_bc, T_ft) - plain.uv) ** 2))), 0.05)
         w_rot = s_px / max(np.radians(options.robot_sigma_deg), 1e-6)
         w_pos = s_px / max(options.robot_sigma_m, 1e-7)
         pose_prior = np.array([w_rot] * 3 + [w_pos] * 3)
 
         def refine_eiv(vs: list[View], T_bc0: np.ndarray, T_ft0: np.ndarray):
-            return refine_with_pose_noise(_Problem(vs, camera), T_bc0, T_ft0, pose_prior, options.f_scale_px)
+            return refine_with_pose_noise(ReprojectionProblem(vs, camera), T_bc0, T_ft0, pose_prior, options.f_scale_px)
 
         T_bc, T_ft, _corrections, cov_unit, s2 = refine_eiv(kept, T_bc, T_ft)
         cov = s2 * cov_unit
-    final = _Problem(kept, camera)
+    final = ReprojectionProblem(kept, camera)
     if pose_prior is None:
         r = final.residuals(np.zeros(12), T_bc, T_ft)
         J = final.jacobian(np.zeros(12), T_bc, T_ft)
@@ -356,17 +225,17 @@ def fit(views: Sequence[View], camera: CameraIntrinsics, options: FitOptions | N
         cov = s2 * np.linalg.pinv(J.T @ J)
     sig = [float(np.sqrt(max(np.trace(cov[k:k + 3, k:k + 3]), 0.0))) for k in (0, 3, 6, 9)]
 
-    rms, mx = _per_view_errors(problem, T_bc, T_ft, len(views))
+    rms, mx = per_view_errors(problem, T_bc, T_ft, len(views))
     holdout = np.full(len(views), np.nan)
     if options.holdout and len(kept) > options.min_views:
-        loo = FitOptions(**{**options.__dict__, "holdout": False})
         for i in np.flatnonzero(used):
             others = [v for k, (v, u) in enumerate(zip(views, used)) if u and k != i]
             if pose_prior is None:
-                T_bc_i, T_ft_i = _refine(_Problem(others, camera), T_bc, T_ft, loo)
+                T_bc_i, T_ft_i = refine(ReprojectionProblem(others, camera), T_bc, T_ft, options.loss,
+                                        options.f_scale_px)
             else:
                 T_bc_i, T_ft_i = refine_eiv(others, T_bc, T_ft)[:2]
-            holdout[i] = _per_view_errors(_Problem([views[i]], camera), T_bc_i, T_ft_i, 1)[0][0]
+            holdout[i] = per_view_errors(ReprojectionProblem([views[i]], camera), T_bc_i, T_ft_i, 1)[0][0]
     err_used = np.linalg.norm(final.predict(T_bc, T_ft) - final.uv, axis=1)  # at the recorded poses
     sigma_mm, sigma_deg = sig[1] * 1e3, float(np.degrees(sig[0]))
     if sigma_mm > 5.0 or sigma_deg > 0.5:
@@ -385,19 +254,3 @@ def fit(views: Sequence[View], camera: CameraIntrinsics, options: FitOptions | N
         views=reports, closed_form={m: c[0] for m, c in candidates.items()},
         closed_form_spread_mm=spread_mm, closed_form_spread_deg=spread_deg, initial_method=initial,
         covariance=cov, warnings=warnings, robot_noise=(options.robot_sigma_m, options.robot_sigma_deg))
-
-
-def _spread(Ts: list[np.ndarray]) -> tuple[float, float]:
-    mm = deg = 0.0
-    for i in range(len(Ts)):
-        for j in range(i + 1, len(Ts)):
-            mm = max(mm, float(np.linalg.norm(Ts[i][:3, 3] - Ts[j][:3, 3])) * 1e3)
-            deg = max(deg, float(np.degrees(rotation_distance(Ts[i][:3, :3], Ts[j][:3, :3]))))
-    return mm, deg
-
-
-def reprojection(T_base_camera: np.ndarray, T_flange_target: np.ndarray, view: View,
-                 camera: CameraIntrinsics) -> np.ndarray:
-    """(N, 2) predicted pixels of a view's corners under the fitted transforms."""
-    p_cam = transform_points(invert(T_base_camera) @ view.T_base_flange @ T_flange_target, view.object_points)
-    return project(p_cam, camera.K, camera.D)
