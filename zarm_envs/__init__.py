@@ -15,31 +15,27 @@ __version__ = "0.1.0"
 
 MAX_EPISODE_STEPS = 50
 
-_FETCH_TASKS = {"Reach": "reach", "Push": "push", "PickAndPlace": "pick_and_place"}
+_TASKS = {"Reach": "reach", "Push": "push", "PickAndPlace": "pick_and_place"}
 
 ENV_IDS: list[str] = []
 """Every id registered on import; tests iterate over it."""
 
-for _name, _task in _FETCH_TASKS.items():
-    for _suffix, _reward in (("", "sparse"), ("Dense", "dense")):
-        _id = f"zarm_envs/Fetch{_name}{_suffix}-v0"
-        _register(
-            id=_id,
-            entry_point="zarm_envs.envs.fetch:FetchEnv",
-            kwargs={"task": _task, "reward_type": _reward},
-            max_episode_steps=MAX_EPISODE_STEPS,
-        )
-        ENV_IDS.append(_id)
+_ROBOTS = {
+    "zarm_envs/Fetch{task}{reward}-v0": "zarm_envs.envs.fetch:FetchEnv",
+    "ZArm{task}{reward}-v0": "zarm_envs.envs.zarm:ZArmEnv",
+}
+"""Id pattern -> entry point of each robot (Fetch-equivalent hand, Z-Arm S622 twin)."""
 
-for _name, _task in _FETCH_TASKS.items():
-    for _suffix, _reward in (("", "sparse"), ("Dense", "dense")):
-        _id = f"ZArm{_name}{_suffix}-v0"
-        _register(
-            id=_id,
-            entry_point="zarm_envs.envs.zarm:ZArmEnv",
-            kwargs={"task": _task, "reward_type": _reward},
-            max_episode_steps=MAX_EPISODE_STEPS,
-        )
-        ENV_IDS.append(_id)
+for _pattern, _entry_point in _ROBOTS.items():
+    for _name, _task in _TASKS.items():
+        for _suffix, _reward in (("", "sparse"), ("Dense", "dense")):
+            _id = _pattern.format(task=_name, reward=_suffix)
+            _register(
+                id=_id,
+                entry_point=_entry_point,
+                kwargs={"task": _task, "reward_type": _reward},
+                max_episode_steps=MAX_EPISODE_STEPS,
+            )
+            ENV_IDS.append(_id)
 
 __all__ = ["ENV_IDS", "MAX_EPISODE_STEPS", "__version__"]
