@@ -93,3 +93,13 @@ def test_target_validation_lists_the_choices():
         target_from_dict({"type": "apriltag", "family": "tag36h11", "id": 1})
     assert target_from_dict(BOARD.to_dict()) == BOARD
     assert target_from_dict(TAG.to_dict()) == TAG
+
+
+@pytest.mark.parametrize("family", ["tag36h11", "tag25h9", "tag16h5"])
+def test_every_supported_family_has_the_same_corner_convention(family):
+    tag = AprilTagTarget(family, 3, 0.08)
+    det = Detector(tag)
+    for T in _poses(tag, 3, seed=2):
+        d = det.detect(render_target(tag.texture(), T, CAMERA, noise_sigma=0.0))
+        assert d.ok
+        assert np.abs(d.image_points - CAMERA.project(transform_points(T, tag.corner_points()))).max() < 0.25
