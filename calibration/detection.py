@@ -7,6 +7,7 @@ corners is returned with `ok = False` and the reason, never silently dropped.
 
 from __future__ import annotations
 
+import atexit
 from typing import NamedTuple
 
 import numpy as np
@@ -36,6 +37,31 @@ class Detection(NamedTuple):
     ids: np.ndarray
     image_points: np.ndarray
     object_points: np.ndarray
+
+
+_PUPIL_DETECTORS: dict[str, object] = {}
+
+
+def _pupil_detector(family: str):
+    """One shared pupil-apriltags detector per family, never destroyed.
+
+    pupil-apriltags 1.0.4 frees the tag families before the detector in `Detector.__del__`, which corrupts the
+    heap intermittently (aborts seen in about 1 process in 4 that creates and deletes detectors); so detectors
+    are cached here and, at exit, their pointer is cleared so that `__del__` does nothing (the OS frees it).
+    """
+    if family not in _PUPIL_DETECTORS:
+        import pupil_apriltags
+
+        if not _PUPIL_DETECTORS:
+            atexit.register(_forget_pupil_detectors)
+        _PUPIL_DETECTORS[family] = pupil_apriltags.Detector(
+            families=family, nthreads=1, quad_decimate=1.0, quad_sigma=0.0, refine_edges=1, decode_sharpening=0.25)
+    return _PUPIL_DETECTORS[family]
+
+
+def _forget_pupil_detectors() -> None:
+    for detector in _PUPIL_DETECTORS.values():
+        detector.tag_detector_ptr = None
 
 
 def _failed(reason: str) -> Detection:
@@ -72,12 +98,8 @@ class Detector:
                  min_corners: int | None = None) -> None:
         self.target = target
         if isinstance(target, AprilTagTarget):
-            import pupil_apriltags
-
             self.min_corners = 4 if min_corners is None else min_corners
-            self._tag_detector = pupil_apriltags.Detector(
-                families=target.family, nthreads=1, quad_decimate=1.0, quad_sigma=0.0, refine_edges=1,
-                decode_sharpening=0.25)
+            self._tag_detector = _pupil_detector(target.family)
         elif isinstance(target, CharucoTarget):
             import cv2
 

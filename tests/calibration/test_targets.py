@@ -2,11 +2,10 @@
 
 import cv2
 import numpy as np
-import pupil_apriltags
 import pytest
 
 from calibration.camera import CameraIntrinsics
-from calibration.detection import PUPIL_PIXEL_OFFSET, Detector
+from calibration.detection import PUPIL_PIXEL_OFFSET, Detector, _pupil_detector
 from calibration.errors import TargetError
 from calibration.simulate import random_target_pose
 from calibration.targets import AprilTagTarget, CharucoTarget, target_from_dict
@@ -25,7 +24,7 @@ def _poses(target, n=8, seed=0):
 
 def test_tag_corner_order_matches_pupil_apriltags_with_half_pixel_correction():
     tex = TAG.texture()
-    raw = pupil_apriltags.Detector(families="tag36h11", quad_decimate=1.0)
+    raw = _pupil_detector("tag36h11")  # shared: pupil-apriltags 1.0.4 can corrupt the heap when one is deleted
     for T in _poses(TAG):
         img = render_target(tex, T, CAMERA, noise_sigma=0.0)
         expected = CAMERA.project(transform_points(T, TAG.corner_points()))
