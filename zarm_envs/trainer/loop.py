@@ -340,6 +340,9 @@ def train(cfg: TrainConfig, resume_payload: dict[str, Any] | None = None,
                 if converged(cfg, p.history):
                     _say(bar, f"test success >= {cfg.stop_success} for {cfg.stop_patience} epochs: stopping")
                     break
+                if stop.requested and p.epoch < cfg.epochs:  # Ctrl-C during the evaluation: saved just above
+                    _say(bar, f"stopped after epoch {p.epoch}; checkpoint saved to {ckpt_path}")
+                    return RunResult(run_dir, p.history, interrupted=True)
         return RunResult(run_dir, p.history, interrupted=False)
     finally:
         if bar is not None:
