@@ -57,12 +57,14 @@ class RunLogger:
 
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
+        import matplotlib.ticker
 
         epochs = [row["epoch"] for row in history]
         fig, ax = plt.subplots(figsize=(6, 3.6), dpi=110)
         ax.plot(epochs, [row["test_success"] for row in history], "o-", label="test (deterministic)")
         ax.plot(epochs, [row["train_success"] for row in history], ".--", alpha=0.6, label="train (exploring)")
         ax.set_xlabel("epoch")
+        ax.xaxis.set_major_locator(matplotlib.ticker.MaxNLocator(integer=True))
         ax.set_ylabel("success rate")
         ax.set_ylim(-0.03, 1.03)
         ax.grid(alpha=0.3)
