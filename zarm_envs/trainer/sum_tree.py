@@ -19,6 +19,8 @@ from zarm_envs.trainer.errors import ReplayError
 
 BRANCHING = 16
 FLAT_NODES = 4096
+RECOMPUTE_NODES = 256
+"""Levels of at most this many nodes are recomputed whole on an update (fewer calls than gather + scatter)."""
 """Levels of at most this many nodes are searched with one prefix sum + searchsorted."""
 
 
@@ -84,10 +86,15 @@ class _SegmentTree:
     def write_unique(self, nodes: np.ndarray, values: np.ndarray) -> None:
         """``update`` for leaf indices already checked and free of duplicates."""
         self.levels[self.depth][nodes] = values
+        shift = self.k.bit_length() - 1
         for d in range(self.depth - 1, -1, -1):
+            if self.levels[d].size <= RECOMPUTE_NODES:
+                # Small levels: recomputing the whole level is fewer numpy calls than gather + scatter.
+                self.levels[d][:] = self._reduce(self.levels[d + 1].reshape(-1, self.k))
+                continue
             # Siblings share a parent, which then appears more than once; every write stores the same value
             # (its children are final), so no deduplication is needed.
-            nodes = nodes // self.k
+            nodes = nodes >> shift
             self.levels[d][nodes] = self._reduce(self.levels[d + 1].reshape(-1, self.k)[nodes])
 
     def __getitem__(self, indices: np.ndarray) -> np.ndarray:
