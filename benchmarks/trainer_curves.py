@@ -12,7 +12,7 @@ crossing (unsmoothed seed mean) is reported too. A run that stopped before that 
 
     python benchmarks/trainer_curves.py --envs zarm_envs/FetchPush-v0 --algos ddpg td3 --seeds 0 1 --epochs 100
     python benchmarks/trainer_curves.py --envs zarm_envs/FetchPickAndPlace-v0 --algos td3 --seeds 0 1 --epochs 150
-    python benchmarks/trainer_curves.py --summarize out/curves      # criterion table from the CSV only
+    python benchmarks/trainer_curves.py --summarize out/curves      # table + curves.png from the CSV only
 """
 
 from __future__ import annotations
@@ -67,6 +67,38 @@ def summarize(rows: list[dict]) -> list[dict]:
     return out
 
 
+def plot(rows: list[dict], path: Path) -> None:
+    """One panel per (env, algo): seed-mean test success per epoch for each replay, thin lines per seed."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    curves: dict[tuple, dict[str, dict[int, dict[int, float]]]] = defaultdict(lambda: defaultdict(lambda: defaultdict(dict)))
+    for r in rows:
+        curves[(r["env"], r["algo"])][r["replay"]][int(r["seed"])][int(r["epoch"])] = float(r["test_success"])
+    if not curves:
+        return
+    fig, axes = plt.subplots(1, len(curves), figsize=(5.5 * len(curves), 3.6), dpi=110, squeeze=False)
+    for ax, ((env, algo), by_replay) in zip(axes[0], sorted(curves.items())):
+        for replay, by_seed in sorted(by_replay.items()):
+            n = min(len(v) for v in by_seed.values())
+            mean = [sum(by_seed[s][e] for s in by_seed) / len(by_seed) for e in range(1, n + 1)]
+            line, = ax.plot(range(1, n + 1), mean, label=f"{replay} ({len(by_seed)} seeds)")
+            for seed_curve in by_seed.values():
+                ax.plot(sorted(seed_curve), [seed_curve[e] for e in sorted(seed_curve)], color=line.get_color(),
+                        alpha=0.25, lw=0.8)
+        ax.set_title(f"{env} {algo}", fontsize=9)
+        ax.set_xlabel("epoch (2,500 env steps)")
+        ax.set_ylabel("test success")
+        ax.set_ylim(-0.03, 1.03)
+        ax.grid(alpha=0.3)
+        ax.legend(loc="upper left")
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
+
+
 def print_table(lines: list[dict]) -> None:
     if not lines:
         print("no rows")
@@ -99,7 +131,9 @@ def main() -> None:
     parser.add_argument("--summarize", metavar="OUT", default=None, help="only print the table for OUT/curves.csv")
     args = parser.parse_args()
     if args.summarize:
-        print_table(summarize(read_rows(Path(args.summarize))))
+        rows = read_rows(Path(args.summarize))
+        print_table(summarize(rows))
+        plot(rows, Path(args.summarize) / "curves.png")
         return
 
     from zarm_envs.trainer import TrainConfig
@@ -124,6 +158,7 @@ def main() -> None:
             if time.perf_counter() - start > args.time_budget_s:
                 print(f"time budget reached before epoch {epoch} of {env} {algo} {replay} seed {seed}", flush=True)
                 print_table(summarize(read_rows(out)))
+                plot(read_rows(out), out / "curves.png")
                 return
             safe = "".join(c if c.isalnum() else "_" for c in env)
             run_dir = out / f"{safe}_{algo}_{replay}_s{seed}"
@@ -142,6 +177,7 @@ def main() -> None:
             done[(env, algo, replay, seed)] = epoch
             sys.stdout.flush()
     print_table(summarize(read_rows(out)))
+    plot(read_rows(out), out / "curves.png")
 
 
 if __name__ == "__main__":
