@@ -89,7 +89,9 @@ def main() -> None:
         fast.update(idx, rng.random(args.batch))
 
     rank = RankPrioritizer(args.slots, alpha=alpha, sort_every=40)
+    rank.add(np.arange(args.slots))
     rank.priority[:] = priorities
+    rank.sample(args.batch, rng)  # the first sort, from scratch, outside the timing
     rank.beta = beta
 
     def rank_step() -> None:

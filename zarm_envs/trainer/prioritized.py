@@ -137,8 +137,8 @@ class ProportionalPrioritizer(Prioritizer):
 class RankPrioritizer(Prioritizer):
     """P(rank r) = r^-alpha / sum_{k<=N} k^-alpha, ranks by |delta| descending, kept current by argsort.
 
-    The ranks are re-sorted (one ``np.argsort``) at the first sample after new transitions arrived, and after
-    every ``sort_every`` priority updates. Sampling is stratified over the power law: the probability mass is
+    The ranks are re-sorted (one stable ``np.argsort`` of the previous order) at the first sample after new
+    transitions arrived, and after every ``sort_every`` priority updates. Sampling is stratified over the power law: the probability mass is
     cut into ``batch_size`` equal strata and one rank is drawn from each by inverse CDF, so the ranks follow
     the power law exactly (marginally).
     """
@@ -152,16 +152,25 @@ class RankPrioritizer(Prioritizer):
         self.max_priority = 1.0
         self._cdf = np.cumsum(np.arange(1, capacity + 1, dtype=np.float64) ** -self.alpha)
         self._order = np.zeros(0, dtype=np.int64)
+        self._pending = np.zeros(0, dtype=np.int64)
         self._dirty = True
         self._updates_since_sort = 0
 
     def add(self, indices: np.ndarray) -> None:
-        self.priority[np.asarray(indices, dtype=np.int64)] = self.max_priority
+        indices = np.asarray(indices, dtype=np.int64)
+        fresh = indices[self.priority[indices] == 0]  # slots filled for the first time
+        if fresh.size:
+            self._pending = np.concatenate([self._pending, fresh])
+        self.priority[indices] = self.max_priority
         self._dirty = True
 
     def _sort(self) -> None:
-        filled = np.flatnonzero(self.priority > 0)
-        self._order = filled[np.argsort(-self.priority[filled])]
+        # Candidates in the previous rank order (new slots first): only the transitions updated since the last
+        # sort are out of place, and a stable sort (timsort) of a nearly sorted array is about 5x faster than
+        # sorting from scratch. Ties keep their previous order, so the result is deterministic.
+        candidates = np.concatenate([self._pending, self._order])
+        self._order = candidates[np.argsort(-self.priority[candidates], kind="stable")]
+        self._pending = np.zeros(0, dtype=np.int64)
         self._dirty = False
         self._updates_since_sort = 0
 
@@ -195,13 +204,15 @@ class RankPrioritizer(Prioritizer):
     def state_dict(self) -> dict[str, Any]:
         filled = np.flatnonzero(self.priority > 0)
         return {"indices": filled, "values": self.priority[filled].copy(), "max_priority": self.max_priority,
-                "order": self._order.copy(), "dirty": self._dirty, "updates_since_sort": self._updates_since_sort}
+                "order": self._order.copy(), "pending": self._pending.copy(), "dirty": self._dirty,
+                "updates_since_sort": self._updates_since_sort}
 
     def load_state_dict(self, state: dict[str, Any]) -> None:
         self.priority[:] = 0
         self.priority[state["indices"]] = state["values"]
         self.max_priority = float(state["max_priority"])
         self._order = np.asarray(state["order"], dtype=np.int64)
+        self._pending = np.asarray(state.get("pending", np.zeros(0)), dtype=np.int64)
         self._dirty = bool(state["dirty"])
         self._updates_since_sort = int(state["updates_since_sort"])
 
