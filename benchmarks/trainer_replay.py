@@ -19,7 +19,7 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))  # this checkout's zarm_envs
 
-from zarm_envs.trainer.prioritized import ProportionalPrioritizer, RankPrioritizer  # noqa: E402
+from zarm_envs.trainer.prioritized import ProportionalPrioritizer, RankPrioritizer
 
 
 class LoopSumTree:

@@ -22,7 +22,7 @@ SMALL = ["--env", "zarm_envs/FetchReach-v0", "--cycles-per-epoch", "2", "--updat
 def run(args, **kwargs):
     env = {**os.environ, "PYTHONPATH": str(ROOT)}
     return subprocess.run([sys.executable, *args], cwd=ROOT, env=env, capture_output=True, text=True,
-                          timeout=300, **kwargs)
+                          timeout=300, check=False, **kwargs)
 
 
 def train_cmd(*args):
@@ -42,7 +42,8 @@ def test_train_writes_csv_curve_tensorboard_and_checkpoint_then_resumes_and_eval
     out = run(train_cmd("--resume", str(tmp_path), "--epochs", "2", "--no-progress-bar"))
     assert out.returncode == 0, out.stderr
     assert "resuming" in out.stdout
-    rows = list(csv.DictReader(open(tmp_path / "progress.csv")))
+    with open(tmp_path / "progress.csv") as f:
+        rows = list(csv.DictReader(f))
     assert [r["epoch"] for r in rows] == ["1", "2"]
     assert [r["env_steps"] for r in rows] == ["100", "200"]
     for key in ("updates", "wall_s", "test_success", "SPS", "losses/qf1_loss"):

@@ -6,9 +6,8 @@ consecutive epochs reach 0.9 on 20 deterministic test episodes. Seeded; measured
 
 import pytest
 
-from zarm_envs.trainer.loop import train
-
 from tests.trainer._small import small_config
+from zarm_envs.trainer.loop import train
 
 
 @pytest.mark.parametrize("replay", ["her", "pher-rank"])

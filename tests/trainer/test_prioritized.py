@@ -4,9 +4,8 @@ import numpy as np
 import pytest
 from scipy import stats
 
-from zarm_envs.trainer.prioritized import (ProportionalPrioritizer, RankPrioritizer, UniformPrioritizer,
-                                           make_prioritizer)
 from zarm_envs.trainer.errors import ReplayError
+from zarm_envs.trainer.prioritized import ProportionalPrioritizer, RankPrioritizer, UniformPrioritizer, make_prioritizer
 
 
 def test_rank_sampling_follows_the_power_law_chi_square():

@@ -4,18 +4,18 @@ import numpy as np
 import pytest
 import torch
 
+from tests.trainer._small import small_config
 from zarm_envs.trainer import checkpoint
 from zarm_envs.trainer.errors import CheckpointError, ConfigError
 from zarm_envs.trainer.loop import config_for_resume, train
-
-from tests.trainer._small import small_config
 
 KEYS = ("epoch", "env_steps", "updates", "episodes", "test_success", "train_success", "buffer_transitions", "beta")
 
 
 @pytest.mark.parametrize("replay", ["pher-rank", "pher-prop"])
 def test_stop_and_resume_equals_an_uninterrupted_run(tmp_path, replay):
-    base = dict(algo="td3", replay=replay, epochs=2, cycles_per_epoch=4, updates_per_cycle=10, n_test_episodes=3)
+    base = {"algo": "td3", "replay": replay, "epochs": 2, "cycles_per_epoch": 4, "updates_per_cycle": 10,
+            "n_test_episodes": 3}
     straight = train(small_config(tmp_path / "a", **base))
 
     stopped = train(small_config(tmp_path / "b", **base), stop_after_cycles=6)  # epoch 2, cycle 2

@@ -41,7 +41,7 @@ def load(path: str | Path, map_location: str = "cpu") -> dict[str, Any]:
     path = resolve(path)
     try:
         payload = torch.load(path, map_location=map_location, weights_only=False)
-    except Exception as exc:  # noqa: BLE001 - any unpickling failure means an unusable file
+    except Exception as exc:
         raise CheckpointError(f"cannot read checkpoint {str(path)!r}: {exc}") from exc
     if not isinstance(payload, dict) or payload.get("format_version") != FORMAT_VERSION:
         raise CheckpointError(f"{str(path)!r} is not a zarm-train checkpoint of format {FORMAT_VERSION}")

@@ -5,9 +5,10 @@ from __future__ import annotations
 import ast
 import dataclasses
 import inspect
+import itertools
 import textwrap
 from dataclasses import dataclass
-from functools import lru_cache
+from functools import cache
 
 from zarm_envs.trainer.errors import ConfigError
 
@@ -114,7 +115,7 @@ class TrainConfig:
         safe = "".join(c if c.isalnum() or c in "-_" else "_" for c in self.env)
         return f"runs/{safe}_{self.algo}_{self.replay}_s{self.seed}"
 
-    def validate(self) -> "TrainConfig":
+    def validate(self) -> TrainConfig:
         """Check every value; raises `ConfigError` naming the bad one and what is allowed."""
         if self.algo not in ALGOS:
             raise ConfigError(f"unknown algo {self.algo!r}; choose one of {', '.join(ALGOS)}")
@@ -145,16 +146,16 @@ class TrainConfig:
         return self
 
 
-@lru_cache(maxsize=None)
+@cache
 def field_docs(cls: type = TrainConfig) -> dict[str, str]:
     """The attribute docstring of each dataclass field, read from the class source."""
     tree = ast.parse(textwrap.dedent(inspect.getsource(cls)))
     body = tree.body[0].body  # type: ignore[attr-defined]
     docs: dict[str, str] = {}
-    for node, after in zip(body, body[1:]):
-        if isinstance(node, ast.AnnAssign) and isinstance(node.target, ast.Name):
-            if isinstance(after, ast.Expr) and isinstance(after.value, ast.Constant):
-                docs[node.target.id] = str(after.value.value)
+    for node, after in itertools.pairwise(body):
+        if (isinstance(node, ast.AnnAssign) and isinstance(node.target, ast.Name)
+                and isinstance(after, ast.Expr) and isinstance(after.value, ast.Constant)):
+            docs[node.target.id] = str(after.value.value)
     return docs
 
 

@@ -28,7 +28,7 @@ def make_env(env_id: str, **kwargs) -> gym.Env:
     Raises:
         ConfigError: the module cannot be imported or the id is not registered.
     """
-    import zarm_envs  # noqa: F401  (registers our ids)
+    import zarm_envs
 
     name = env_id
     if ":" in env_id:

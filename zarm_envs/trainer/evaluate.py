@@ -7,10 +7,10 @@ from pathlib import Path
 import numpy as np
 
 from zarm_envs.trainer import checkpoint
+from zarm_envs.trainer.config import config_from_dict
 from zarm_envs.trainer.envs import make_env, seed_for
 from zarm_envs.trainer.errors import ConfigError
 from zarm_envs.trainer.loop import build_run, restore
-from zarm_envs.trainer.config import config_from_dict
 
 EVAL_STREAM = 2
 

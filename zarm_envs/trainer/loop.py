@@ -386,7 +386,7 @@ class _StopFlag:
         self.requested = True
         print("\nCtrl-C: finishing this cycle, then saving a checkpoint (Ctrl-C again to abort)", flush=True)
 
-    def __enter__(self) -> "_StopFlag":
+    def __enter__(self) -> _StopFlag:  # noqa: PYI034  (Self needs Python 3.11)
         try:
             self._previous = signal.signal(signal.SIGINT, self._handle)
         except ValueError:  # not the main thread: leave signals alone

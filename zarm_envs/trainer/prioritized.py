@@ -131,7 +131,7 @@ class ProportionalPrioritizer(Prioritizer):
         self.sum_tree.update(state["indices"], state["values"])
         self.min_tree.update(state["indices"], state["values"])
         self.max_priority = float(state["max_priority"])
-        self.n_filled = int(len(state["indices"]))
+        self.n_filled = len(state["indices"])
 
 
 class RankPrioritizer(Prioritizer):

@@ -8,8 +8,9 @@ stored transition bootstraps, so no ``done`` is stored at all.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any, Callable
+from typing import Any
 
 import numpy as np
 

@@ -21,4 +21,4 @@ def make_agent(in_dim: int, action_dim: int, max_action: float, cfg: TrainConfig
     return cls(in_dim, action_dim, max_action, cfg)
 
 
-__all__ = ["AGENTS", "Agent", "DDPG", "SAC", "TD3", "make_agent"]
+__all__ = ["AGENTS", "DDPG", "SAC", "TD3", "Agent", "make_agent"]

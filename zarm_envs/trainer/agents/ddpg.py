@@ -30,7 +30,8 @@ class DDPG(Agent):
             action = self.actor(self.tensor(x)).cpu().numpy().astype(np.float64)
         return self.exploration_noise(action, rng) if explore else action
 
-    def update(self, x, action, reward, next_x, weight):
+    def update(self, x: torch.Tensor, action: torch.Tensor, reward: torch.Tensor, next_x: torch.Tensor,
+               weight: torch.Tensor) -> tuple[np.ndarray, dict[str, float]]:
         # Critic: y = clip(r + gamma Q'(x', pi'(x'))), loss = mean(w * (y - Q)^2).
         with torch.no_grad():
             y = self.clip_target(reward + self.gamma * self.critic_target(next_x, self.actor_target(next_x)))

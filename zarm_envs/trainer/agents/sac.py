@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import copy
 import math
+from typing import Any
 
 import numpy as np
 import torch
@@ -51,7 +52,8 @@ class SAC(Agent):
             action = np.where(use_random[:, None], random_actions, action)
         return action
 
-    def update(self, x, action, reward, next_x, weight):
+    def update(self, x: torch.Tensor, action: torch.Tensor, reward: torch.Tensor, next_x: torch.Tensor,
+               weight: torch.Tensor) -> tuple[np.ndarray, dict[str, float]]:
         alpha = self.log_alpha.detach().exp()
         # Critics: y = clip(r + gamma (min Q'(x', a') - alpha log pi(a'|x'))), a' ~ pi(.|x').
         with torch.no_grad():
@@ -98,10 +100,10 @@ class SAC(Agent):
     def target_pairs(self) -> list[tuple[nn.Module, nn.Module]]:
         return [(self.critic1, self.critic1_target), (self.critic2, self.critic2_target)]
 
-    def extra_state(self):
+    def extra_state(self) -> dict[str, Any]:
         return {"log_alpha": self.log_alpha.detach().cpu().clone()}
 
-    def load_extra_state(self, state):
+    def load_extra_state(self, state: dict[str, Any]) -> None:
         if "log_alpha" in state:
             with torch.no_grad():
                 self.log_alpha.copy_(state["log_alpha"])

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import copy
+from typing import Any
 
 import numpy as np
 import torch
@@ -34,7 +35,8 @@ class TD3(Agent):
             action = self.actor(self.tensor(x)).cpu().numpy().astype(np.float64)
         return self.exploration_noise(action, rng) if explore else action
 
-    def update(self, x, action, reward, next_x, weight):
+    def update(self, x: torch.Tensor, action: torch.Tensor, reward: torch.Tensor, next_x: torch.Tensor,
+               weight: torch.Tensor) -> tuple[np.ndarray, dict[str, float]]:
         cfg = self.cfg
         # Critics: smoothed target action, y = clip(r + gamma min(Q1', Q2')), IS-weighted squared errors.
         with torch.no_grad():
@@ -75,8 +77,8 @@ class TD3(Agent):
         return [(self.actor, self.actor_target), (self.critic1, self.critic1_target),
                 (self.critic2, self.critic2_target)]
 
-    def extra_state(self):
+    def extra_state(self) -> dict[str, Any]:
         return {"last_actor_loss": self._last_actor_loss}
 
-    def load_extra_state(self, state):
+    def load_extra_state(self, state: dict[str, Any]) -> None:
         self._last_actor_loss = float(state.get("last_actor_loss", 0.0))
