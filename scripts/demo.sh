@@ -8,6 +8,6 @@ bash scripts/setup.sh
 export MUJOCO_GL="${MUJOCO_GL:-egl}" OPENBLAS_NUM_THREADS="${OPENBLAS_NUM_THREADS:-1}"
 RUN_DIR="${RUN_DIR:-runs/zarm-reach}"
 .venv/bin/zarm-train --env ZArmReach-v0 --algo td3 --replay pher-rank --seed 0 --epochs 10 --cycles-per-epoch 10 \
-    --n-test-episodes 20 --stop-success 0.95 --stop-patience 3 --run-dir "$RUN_DIR" "$@"
+    --n-test-episodes 20 --stop-success 0.95 --stop-patience 3 --run-dir "$RUN_DIR" --overwrite "$@"
 .venv/bin/zarm-eval "$RUN_DIR" --episodes 20 --gif "$RUN_DIR/episodes.gif"
 echo "learning curve: $RUN_DIR/curve.png"

@@ -99,3 +99,15 @@ def test_every_config_field_has_a_docstring():
     docs = field_docs(TrainConfig)
     missing = [f.name for f in dataclasses.fields(TrainConfig) if not docs.get(f.name)]
     assert not missing
+
+
+def test_a_fresh_run_never_replaces_an_existing_checkpoint(tmp_path):
+    run_dir = tmp_path / "run"
+    first = run(train_cmd(*SMALL, "--epochs", "1", "--run-dir", str(run_dir)))
+    assert first.returncode == 0, first.stderr
+    before = (run_dir / "checkpoint.pt").read_bytes()
+    second = run(train_cmd(*SMALL, "--epochs", "1", "--run-dir", str(run_dir)))
+    assert second.returncode == 2 and "already holds a checkpoint" in second.stderr and "--resume" in second.stderr
+    assert (run_dir / "checkpoint.pt").read_bytes() == before
+    third = run(train_cmd(*SMALL, "--epochs", "1", "--run-dir", str(run_dir), "--overwrite"))
+    assert third.returncode == 0, third.stderr

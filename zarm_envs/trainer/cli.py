@@ -33,6 +33,8 @@ def _train_parser() -> argparse.ArgumentParser:
     parser.add_argument("--resume", metavar="RUN_DIR_OR_CHECKPOINT", default=None,
                         help="continue a run from its checkpoint (the stored config is used; only --epochs, "
                              "--device, --torch-threads, --progress-bar, --tensorboard, --run-dir may be given)")
+    parser.add_argument("--overwrite", action="store_true",
+                        help="start a fresh run even if --run-dir already holds a checkpoint (it is replaced)")
     parser.formatter_class = argparse.RawDescriptionHelpFormatter
     return parser
 
@@ -41,6 +43,7 @@ def train_main(argv: list[str] | None = None) -> int:
     """Entry point of ``zarm-train``; returns the exit status (130 after Ctrl-C, 2 on a bad argument)."""
     args = vars(_train_parser().parse_args(argv))
     resume = args.pop("resume")
+    overwrite = args.pop("overwrite")
     if "hidden" in args:
         args["hidden"] = tuple(args["hidden"])
     from zarm_envs.trainer.loop import config_for_resume, train
@@ -53,6 +56,10 @@ def train_main(argv: list[str] | None = None) -> int:
             cfg, payload = TrainConfig(**args).validate(), None
             if not cfg.run_dir:
                 cfg.run_dir = cfg.default_run_dir()
+            existing = Path(cfg.run_dir) / "checkpoint.pt"  # checkpoint.CHECKPOINT_NAME (that module imports torch)
+            if existing.exists() and not overwrite:
+                raise TrainerError(f"run folder {cfg.run_dir} already holds a checkpoint ({existing}); pass "
+                                   f"--resume {cfg.run_dir} to continue it or --overwrite to start over")
         result = train(cfg, resume_payload=payload)
     except TrainerError as exc:
         print(f"zarm-train: error: {exc}", file=sys.stderr)
