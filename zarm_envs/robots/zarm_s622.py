@@ -126,7 +126,7 @@ class ZArmS622(Robot):
         self._arm_act = np.array([model.actuator(f"{ARM}/actuator{i}").id for i in range(1, 7)])
         self._arm_vel_act = np.array([model.actuator(f"{ARM}/velocity{i}").id for i in range(1, 7)])
         self._q_start_of_step = np.zeros(6)
-        self._q_step_origin = np.zeros(6)
+        self._last_joint_step = np.zeros(6)
         fingers = [f"{ARM}/{GRIPPER}/{side}_finger" for side in ("right", "left")]
         self._finger_qpos = np.array([model.jnt_qposadr[model.joint(f).id] for f in fingers])
         self._finger_act = np.array([model.actuator(f"{ARM}/{GRIPPER}/fingers").id])
@@ -194,7 +194,7 @@ class ZArmS622(Robot):
 
     def reset(self, model: mujoco.MjModel, data: mujoco.MjData) -> None:
         self._q_start_of_step = data.ctrl[self._arm_act].copy()
-        self._q_step_origin = self._q_start_of_step.copy()
+        self._last_joint_step = np.zeros(6)
         self.last_ik = None
         self.last_target = self.start_tcp.copy()
 
@@ -206,7 +206,6 @@ class ZArmS622(Robot):
         self.last_ik = self.controller.solve(data.ctrl[self._arm_act], target, self.tcp_quat, speed_limit=speed_limit)
         self.last_target = target
         self._q_start_of_step = data.ctrl[self._arm_act].copy()
-        self._q_step_origin = self._q_start_of_step.copy()
         data.ctrl[self._arm_act] = self.last_ik.q  # `simulate` streams the way there
         if not self.block_gripper:
             # As Fetch's gripper: the set-point moves from the current travel, so holding -1 squeezes.
@@ -230,11 +229,11 @@ class ZArmS622(Robot):
             mujoco.mj_step(model, data, nstep=n)
             done += n
         self._q_start_of_step = q1
+        self._last_joint_step = q1 - q0
 
-    def _speed_ratio(self, data: mujoco.MjData) -> float:
+    def _speed_ratio(self) -> float:
         """Largest joint motion of the last step over what the joint's rated speed allows in one step."""
-        step = np.abs(data.ctrl[self._arm_act] - self._q_step_origin)
-        return float(np.max(step / (np.asarray(MAX_JOINT_SPEEDS) * self.control_dt)))
+        return float(np.max(np.abs(self._last_joint_step) / (np.asarray(MAX_JOINT_SPEEDS) * self.control_dt)))
 
     def info(self, data: mujoco.MjData) -> dict[str, Any]:
         """Joint positions, the commanded TCP pose (m + wxyz, and MoveL mm + ZYX deg), the IK residual."""
@@ -247,5 +246,5 @@ class ZArmS622(Robot):
             "movel_pose": np.concatenate([self.last_target * 1000.0, self._movel_angles]),
             "ik_residual": 0.0 if ik is None else ik.position_error,
             "ik_iterations": 0 if ik is None else ik.iterations,
-            "joint_speed_ratio": self._speed_ratio(data),
+            "joint_speed_ratio": self._speed_ratio(),
         }
