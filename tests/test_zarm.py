@@ -89,14 +89,13 @@ def _place(env, q: np.ndarray) -> None:
     mujoco.mj_forward(env.model, data)
 
 
-def test_a_5cm_step_is_tracked_within_1mm_by_ik_and_settles_within_2mm():
-    """The issue asks for 2 mm after one env step; the servos reach it one step later (see README)."""
+def test_a_5cm_step_is_tracked_within_1mm_by_ik_and_settles_within_2mm_after_one_step():
     env = make("ZArmReach-v0").unwrapped
     env.reset(seed=0)
     robot = env.robot
     rng = np.random.default_rng(0)
     low, high = np.array(WORKSPACE_LOW), np.array(WORKSPACE_HIGH)
-    ik_errors, one_step, settled = [], [], []
+    ik_errors, settled = [], []
     while len(ik_errors) < 200:
         start = rng.uniform(low, high)
         direction = rng.normal(size=3)
@@ -107,11 +106,8 @@ def test_a_5cm_step_is_tracked_within_1mm_by_ik_and_settles_within_2mm():
         _place(env, q)
         obs, _, _, _, info = env.step(np.r_[(target - start) / 0.05, 0.0])
         ik_errors.append(info["ik_residual"])
-        one_step.append(np.linalg.norm(obs["observation"][:3] - target))
-        env.robot.simulate(env.model, env.data, env.n_substeps)  # hold the target one more control step
-        settled.append(np.linalg.norm(env.data.site_xpos[robot._tcp_site] - target))
+        settled.append(np.linalg.norm(obs["observation"][:3] - target))
     assert max(ik_errors) <= 1e-3
-    assert np.median(one_step) <= 1.5e-3 and max(one_step) <= 4e-3  # after one step: regression bound only
     assert max(settled) <= 2e-3, f"p50 {np.median(settled) * 1e3:.2f} mm, max {max(settled) * 1e3:.2f} mm"
 
 

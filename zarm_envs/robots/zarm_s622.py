@@ -32,8 +32,8 @@ FINGER_TRAVEL = 0.05
 FINGER_STEP = 0.025
 """Finger travel per unit of gripper action per control step [m] (full stroke in 2 steps, assumed)."""
 _SETTLE_STEPS = 300
-SERVO_PERIOD_SUBSTEPS = 5
-"""Physics substeps per streamed joint set-point (10 ms, as the controller's ServoJ streaming)."""
+SERVO_PERIOD_SUBSTEPS = 2
+"""Physics substeps per streamed joint set-point (4 ms; the controller streams ServoJ set-points every 8 ms)."""
 _GUARDED = ("gripper", "right_finger", "left_finger")
 """Gripper bodies whose geoms IK keeps off the table (with the wrist's geoms)."""
 
