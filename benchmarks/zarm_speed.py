@@ -1,15 +1,18 @@
-"""Speed of the Z-Arm envs (mink IK included) against the anchor FetchPush-v4, in one run.
+"""Speed of the Z-Arm envs (mink IK included) against the anchor FetchPush-v4, side by side.
 
-    python benchmarks/zarm_speed.py [--steps 5000] [--repeats 3]
+    python benchmarks/zarm_speed.py [--steps 3000] [--repeats 3] [--rounds 3]
 
-The anchor runs in its own venv (benchmarks/.anchor-venv, built on first use) right before ours, on the
-same machine: seeded random actions, resets included, median of the repeats. Also prints the IK time per
-step, the IK iterations per step and the IK residual (median and p99) over the random rollout.
+The anchor runs in its own venv (benchmarks/.anchor-venv, built on first use). Each round runs the anchor
+and then ours on the same machine (seeded random actions, resets included, median of the repeats), and
+the ratio is taken within the round, so load that changes between rounds cancels out. Printed: every
+round's ratios, then the median round with the IK time per step, the IK iterations per step and the IK
+residual (median and p99) over the random rollout.
 """
 
 from __future__ import annotations
 
 import argparse
+import statistics
 import sys
 
 from anchor_env import anchor_python, run_side
@@ -17,21 +20,34 @@ from anchor_env import anchor_python, run_side
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--steps", type=int, default=5000)
+    parser.add_argument("--steps", type=int, default=3000)
     parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--rounds", type=int, default=3)
     args = parser.parse_args()
     common = ("--steps", str(args.steps), "--repeats", str(args.repeats))
-    anchor = run_side("_speed.py", anchor_python(), "anchor", *common)["push"]["steps_per_s"]
-    ours = run_side("_zarm_speed.py", sys.executable, "ours", *common)
-    print(f"{args.repeats} x {args.steps} random steps per env, resets included, median; anchor FetchPush-v4 "
-          f"(mujoco 3.11): {anchor:.0f} steps/s\n")
-    print("| env | steps/s | vs anchor FetchPush | IK us/step | IK share | physics share | IK iterations "
-          "median / p99 | IK residual mm median / p99 |")
+    rounds = []
+    for _ in range(args.rounds):
+        anchor = run_side("_speed.py", anchor_python(), "anchor", *common)["push"]["steps_per_s"]
+        ours = run_side("_zarm_speed.py", sys.executable, "ours", *common)
+        rounds.append((anchor, ours))
+        print(f"round {len(rounds)}: anchor FetchPush-v4 {anchor:.0f} steps/s; "
+              + ", ".join(f"{i} {r['steps_per_s']:.0f} ({r['steps_per_s'] / anchor:.2f}x)" for i, r in ours.items()),
+              flush=True)
+    ids = list(rounds[0][1])
+    ratios = {i: [ours[i]["steps_per_s"] / anchor for anchor, ours in rounds] for i in ids}
+    print(f"\n{args.rounds} rounds x {args.repeats} x {args.steps} random steps per env, resets included; "
+          "ratio = ours / anchor FetchPush-v4 (mujoco 3.11) within a round\n")
+    print("| env | ratio median (min-max over rounds) | steps/s (anchor) | IK us/step | IK share | physics share "
+          "| IK iterations median / p99 | IK residual mm median / p99 |")
     print("|---|---|---|---|---|---|---|---|")
-    for env_id, r in ours.items():
-        print(f"| {env_id} | {r['steps_per_s']:.0f} | {r['steps_per_s'] / anchor:.2f}x | {r['ik_us_per_step']:.0f} "
-              f"| {100 * r['ik_share']:.0f} % | {100 * r['physics_share']:.0f} % | {r['ik_iterations_median']:.0f} / "
-              f"{r['ik_iterations_p99']:.0f} | {r['ik_residual_mm_median']:.2f} / {r['ik_residual_mm_p99']:.2f} |")
+    for env_id in ids:
+        median = statistics.median(ratios[env_id])
+        anchor, ours = min(rounds, key=lambda r: abs(r[1][env_id]["steps_per_s"] / r[0] - median))
+        r = ours[env_id]
+        print(f"| {env_id} | **{median:.2f}x** ({min(ratios[env_id]):.2f}-{max(ratios[env_id]):.2f}) "
+              f"| {r['steps_per_s']:.0f} ({anchor:.0f}) | {r['ik_us_per_step']:.0f} | {100 * r['ik_share']:.0f} % "
+              f"| {100 * r['physics_share']:.0f} % | {r['ik_iterations_median']:.0f} / {r['ik_iterations_p99']:.0f} "
+              f"| {r['ik_residual_mm_median']:.2f} / {r['ik_residual_mm_p99']:.2f} |")
 
 
 if __name__ == "__main__":

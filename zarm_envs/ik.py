@@ -1,9 +1,14 @@
 """Cartesian control of an arm's TCP through mink differential inverse kinematics (QP solver "daqp").
 
 One `solve` call turns a TCP target pose into joint positions: it seeds mink from the commanded joints,
-iterates solve_ik + integrate until the TCP is within `tolerance` of the target (at most
+iterates differential IK + integrate until the TCP is within `tolerance` of the target (at most
 `max_iterations`), and respects joint limits with a margin, the joint speeds over one control step, and
 a minimum distance between chosen geoms (gripper, wrist) and obstacles (the table).
+
+Each iteration solves the same QP as `mink.solve_ik` (the tasks' weighted residuals, mink's limits, solver
+daqp), assembled for speed: the joint-limit and joint-speed rows are all bounds on single joints, so they
+are merged into one box that daqp takes as simple bounds, and only the collision rows stay general
+(`tests/test_ik.py` checks the result against `mink.solve_ik`).
 """
 
 from __future__ import annotations
@@ -12,9 +17,13 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import NamedTuple
 
+import daqp
 import mink
 import mujoco
 import numpy as np
+
+_DAQP_INF = 1e30
+"""daqp's infinite bound."""
 
 
 @dataclass(frozen=True)
@@ -143,6 +152,15 @@ class CartesianController:
                 )
             )
         self._q = model.qpos0.copy()
+        self._posture_error = np.zeros(model.nv)
+        self._to_upper, self._from_lower = np.zeros(model.nv), np.zeros(model.nv)
+        vector_types = (mujoco.mjtJoint.mjJNT_HINGE, mujoco.mjtJoint.mjJNT_SLIDE)
+        self._vector_joints = model.nq == model.nv and all(t in vector_types for t in model.jnt_type)
+        limit = self.limits[0]
+        self._gain_upper = limit.gain * limit.upper  # unlimited joints: gain x mjMAXVAL, clipped in _box
+        self._gain_lower = limit.gain * limit.lower
+        self._speed_budget = np.full(model.nv, _DAQP_INF)  # joint speed x control_dt per dof
+        self._speed_budget[self.iteration_velocity_limit.indices] = control_dt * self.iteration_velocity_limit.limit
 
     def tcp_position(self, q: np.ndarray) -> np.ndarray:
         """TCP position [m] at arm joint positions `q` (forward kinematics)."""
@@ -172,6 +190,8 @@ class CartesianController:
             tolerance: overrides the settings' tolerance [m].
         """
         s = self.settings
+        if speed_limit not in ("iteration", "step", "none"):
+            raise ValueError(f"speed_limit must be 'iteration', 'step' or 'none', got {speed_limit!r}")
         self._q[self._qadr] = q_seed
         self.configuration.update(self._q)
         self.frame_task.set_target(
@@ -182,23 +202,16 @@ class CartesianController:
         iterations = 0
         cap = s.max_iterations if max_iterations is None else max_iterations
         tol = s.tolerance if tolerance is None else tolerance
-        if speed_limit not in ("iteration", "step", "none"):
-            raise ValueError(f"speed_limit must be 'iteration', 'step' or 'none', got {speed_limit!r}")
-        velocity_limit = {"iteration": [self.iteration_velocity_limit], "step": [self.step_velocity_limit]}
-        limits = self.limits + velocity_limit.get(speed_limit, [])
         low = min(float(data.site_xpos[self._tcp][2]), float(target_pos[2]))
-        if self.collision_free_above is None or low <= self.collision_free_above:
-            limits = limits + self.collision_limit
+        guard = self.collision_free_above is None or low <= self.collision_free_above
+        general_limits = self.collision_limit if guard else []
         q_seed = np.asarray(q_seed, dtype=np.float64)
         self.step_velocity_limit.used[:] = 0.0
         while error >= tol and iterations < cap:
-            try:
-                velocity = mink.solve_ik(
-                    self.configuration, self.tasks, self.control_dt, "daqp", damping=s.damping, limits=limits
-                )
-            except mink.NoSolutionFound:  # infeasible limits (e.g. seeded in contact): keep the best so far
+            displacement = self.qp_displacement(speed_limit, general_limits)
+            if displacement is None:  # infeasible limits (e.g. seeded in contact): keep the best so far
                 break
-            self.configuration.integrate_inplace(velocity, self.control_dt)
+            self.configuration.integrate_inplace(displacement, 1.0)
             self.step_velocity_limit.used[:] = self.configuration.q[self._qadr] - q_seed
             iterations += 1
             previous, error = error, float(np.linalg.norm(data.site_xpos[self._tcp] - target_pos))
@@ -206,3 +219,69 @@ class CartesianController:
                 break
         q = self.configuration.q[self._qadr].copy()
         return IKResult(q=q, position_error=error, iterations=iterations)
+
+    def limits_for(self, speed_limit: str, guard_collisions: bool = True) -> list[mink.Limit]:
+        """The mink limits one iteration of `solve` enforces (what `mink.solve_ik` would be given)."""
+        velocity = {"iteration": [self.iteration_velocity_limit], "step": [self.step_velocity_limit]}
+        return self.limits + velocity.get(speed_limit, []) + (self.collision_limit if guard_collisions else [])
+
+    def qp_displacement(self, speed_limit: str, general_limits: Sequence[mink.Limit]) -> np.ndarray | None:
+        """One differential-IK step at the current configuration: the joint displacement [rad], or None.
+
+        The QP is `mink.solve_ik`'s with `limits_for(speed_limit)`: minimise the tasks' weighted
+        residuals plus damping, subject to the joint limits and speeds (one box of bounds) and the rows
+        of `general_limits` (collision avoidance).
+        """
+        configuration, dt = self.configuration, self.control_dt
+        nv = configuration.model.nv
+        # Objective: the frame task's weighted residual and the posture task's (its Jacobian is I).
+        jac, err, mu = self.frame_task.compute_qp_residual(configuration)
+        posture = self.posture_task
+        mujoco.mj_differentiatePos(configuration.model, self._posture_error, 1.0, posture.target_q, configuration.q)
+        posture_err = posture.cost * (-posture.gain * self._posture_error)
+        mu += posture.lm_damping * float(posture_err @ posture_err)
+        hessian = jac.T @ jac
+        hessian.flat[:: nv + 1] += posture.cost**2 + self.settings.damping + mu
+        gradient = -(err @ jac) - posture.cost * posture_err
+        # Bounds: the configuration limit, then the joint speeds over dt.
+        lower, upper = self._box(speed_limit)
+        rows, bounds = [], []
+        for limit in general_limits:
+            constraint = limit.compute_qp_inequalities(configuration, dt)
+            if not constraint.inactive:
+                near = np.isfinite(constraint.h)  # mink leaves pairs beyond the detection distance at +inf
+                rows.append(constraint.G[near])
+                bounds.append(constraint.h[near])
+        matrix = np.vstack(rows) if rows else np.zeros((0, nv))
+        bupper = np.concatenate([upper, *bounds])
+        blower = np.concatenate([lower, np.full(len(bupper) - nv, -_DAQP_INF)])
+        x, _, exitflag, _ = daqp.solve(hessian, gradient, matrix, bupper, blower)
+        return np.asarray(x) if exitflag > 0 else None
+
+    def _box(self, speed_limit: str) -> tuple[np.ndarray, np.ndarray]:
+        """Lower and upper bounds on each joint's displacement this iteration [rad].
+
+        The configuration limit (gain x distance to each limit, as mink's ConfigurationLimit) intersected
+        with the joint speeds over dt.
+        """
+        limit = self.limits[0]
+        q = self.configuration.data.qpos
+        if self._vector_joints:  # hinge and slide joints only: q (-) q' is a plain difference
+            upper = np.minimum(self._gain_upper - limit.gain * q, _DAQP_INF)
+            lower = np.maximum(self._gain_lower - limit.gain * q, -_DAQP_INF)
+        else:
+            model = self.configuration.model
+            lower, upper = np.full(model.nv, -_DAQP_INF), np.full(model.nv, _DAQP_INF)
+            mujoco.mj_differentiatePos(model, self._to_upper, 1.0, q, limit.upper)
+            mujoco.mj_differentiatePos(model, self._from_lower, 1.0, limit.lower, q)
+            idx = limit.indices
+            upper[idx] = limit.gain * self._to_upper[idx]
+            lower[idx] = -limit.gain * self._from_lower[idx]
+        if speed_limit == "iteration":
+            return np.maximum(lower, -self._speed_budget), np.minimum(upper, self._speed_budget)
+        if speed_limit == "step":
+            used = np.zeros_like(self._speed_budget)
+            used[self.step_velocity_limit.indices] = self.step_velocity_limit.used
+            lower = np.maximum(lower, np.minimum(-self._speed_budget - used, 0.0))
+            upper = np.minimum(upper, np.maximum(self._speed_budget - used, 0.0))
+        return lower, upper

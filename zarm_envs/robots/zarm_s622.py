@@ -125,6 +125,11 @@ class ZArmS622(Robot):
         self._arm_qpos = np.array([model.jnt_qposadr[model.joint(j).id] for j in ARM_JOINTS])
         self._arm_act = np.array([model.actuator(f"{ARM}/actuator{i}").id for i in range(1, 7)])
         self._arm_vel_act = np.array([model.actuator(f"{ARM}/velocity{i}").id for i in range(1, 7)])
+        for ids in (self._arm_act, self._arm_vel_act):  # `simulate` writes set-points through slices
+            if not np.array_equal(ids, np.arange(ids[0], ids[0] + 6)):
+                raise ValueError(f"the arm's actuators must be contiguous in the model, got ids {ids}")
+        self._position_ctrl = slice(self._arm_act[0], self._arm_act[0] + 6)
+        self._velocity_ctrl = slice(self._arm_vel_act[0], self._arm_vel_act[0] + 6)
         self._q_start_of_step = np.zeros(6)
         self._last_joint_step = np.zeros(6)
         fingers = [f"{ARM}/{GRIPPER}/{side}_finger" for side in ("right", "left")]
@@ -220,14 +225,15 @@ class ZArmS622(Robot):
         """
         q0, q1 = self._q_start_of_step, data.ctrl[self._arm_act].copy()
         periods = max(1, n_substeps // SERVO_PERIOD_SUBSTEPS)
-        velocity = (q1 - q0) / (n_substeps * model.opt.timestep)
-        done = 0
-        for i in range(1, periods + 1):
-            data.ctrl[self._arm_act] = q0 + (q1 - q0) * (i / periods)
-            data.ctrl[self._arm_vel_act] = velocity if i < periods else 0.0
-            n = SERVO_PERIOD_SUBSTEPS if i < periods else n_substeps - done
-            mujoco.mj_step(model, data, nstep=n)
-            done += n
+        ramp = q0 + np.outer(np.arange(1, periods + 1) / periods, q1 - q0)
+        data.ctrl[self._arm_vel_act] = (q1 - q0) / (n_substeps * model.opt.timestep)
+        position, velocity = data.ctrl[self._position_ctrl], data.ctrl[self._velocity_ctrl]
+        for i in range(periods - 1):
+            position[:] = ramp[i]
+            mujoco.mj_step(model, data, nstep=SERVO_PERIOD_SUBSTEPS)
+        position[:] = q1
+        velocity[:] = 0.0
+        mujoco.mj_step(model, data, nstep=n_substeps - SERVO_PERIOD_SUBSTEPS * (periods - 1))
         self._q_start_of_step = q1
         self._last_joint_step = q1 - q0
 

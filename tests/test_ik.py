@@ -1,0 +1,61 @@
+"""The Cartesian controller's QP is mink's: each iteration matches `mink.solve_ik` with the same limits."""
+
+from __future__ import annotations
+
+import mink
+import numpy as np
+import pytest
+
+from zarm_envs.robots.zarm_s622 import TCP_DOWN_QUAT, ZArmS622
+
+from tests.conftest import make
+
+
+@pytest.fixture(scope="module")
+def controller():
+    env = make("ZArmPickAndPlace-v0")
+    env.reset(seed=0)
+    robot = env.unwrapped.robot
+    assert isinstance(robot, ZArmS622)
+    return robot.controller
+
+
+def _random_state(controller, rng: np.random.Generator) -> None:
+    """A random reachable configuration near the task area and a target a few cm away."""
+    q = controller.solve(
+        np.radians([0.0, -90.0, 90.0, -90.0, -90.0, 0.0]),
+        rng.uniform((-0.42, -0.15, 0.0), (-0.17, 0.15, 0.24)),
+        TCP_DOWN_QUAT, max_iterations=200, speed_limit="none", tolerance=1e-6,
+    ).q
+    q = q + rng.normal(0.0, 0.02, 6)
+    configuration = controller.configuration
+    qpos = configuration.q.copy()
+    qpos[:6] = q
+    configuration.update(qpos)
+    target = configuration.data.site_xpos[controller._tcp] + rng.uniform(-0.06, 0.06, 3)
+    target[2] = max(target[2], -0.01)  # some targets into the table: the collision rows become active
+    controller.frame_task.set_target(
+        mink.SE3.from_rotation_and_translation(mink.SO3(TCP_DOWN_QUAT), target)
+    )
+
+
+@pytest.mark.parametrize("speed_limit", ["iteration", "step", "none"])
+def test_qp_step_equals_mink_solve_ik(controller, speed_limit: str) -> None:
+    rng = np.random.default_rng(7)
+    active_collision_rows = 0
+    for _ in range(60):
+        _random_state(controller, rng)
+        controller.step_velocity_limit.used[:] = rng.uniform(-0.1, 0.1, 6) if speed_limit == "step" else 0.0
+        limits = controller.limits_for(speed_limit)
+        active_collision_rows += sum(
+            not limit.compute_qp_inequalities(controller.configuration, controller.control_dt).inactive
+            for limit in controller.collision_limit
+        )
+        expected = mink.solve_ik(
+            controller.configuration, controller.tasks, controller.control_dt, "daqp",
+            damping=controller.settings.damping, limits=limits,
+        ) * controller.control_dt
+        ours = controller.qp_displacement(speed_limit, controller.collision_limit)
+        assert ours is not None
+        np.testing.assert_allclose(ours, expected, atol=1e-9, rtol=1e-7)
+    assert active_collision_rows > 0, "no sample exercised the collision rows"
