@@ -6,7 +6,7 @@ from scipy import stats
 
 from zarm_envs.trainer.errors import ReplayError
 from zarm_envs.trainer.prioritized import ProportionalPrioritizer
-from zarm_envs.trainer.sum_tree import MinTree, SumTree
+from zarm_envs.trainer.sum_tree import MinTree, SumTree, last_occurrence
 
 
 @pytest.mark.parametrize("branching", [2, 16])
@@ -24,7 +24,7 @@ def test_totals_and_prefix_search_are_exact(capacity, branching):
     mass = np.arange(0, p.sum(), 0.5)
     expected = np.searchsorted(cum, mass, side="right") - 1
     np.testing.assert_array_equal(tree.find_prefix(mass), expected)
-    minimum = MinTree(capacity, branching)
+    minimum = MinTree(capacity, block=branching)
     minimum.update(np.arange(capacity), p)
     assert minimum.min == p.min()
 
@@ -77,13 +77,13 @@ def test_never_returns_an_unfilled_slot_across_wraparound():
 @pytest.mark.parametrize("branching", [2, 16])
 def test_batched_update_equals_sequential_updates_including_duplicates(branching):
     rng = np.random.default_rng(3)
-    for tree_cls in (SumTree, MinTree):
+    for tree_cls, state in ((SumTree, lambda t: t.levels), (MinTree, lambda t: [t.leaves, t.block_min])):
         batched, sequential = tree_cls(300, branching), tree_cls(300, branching)
         init = rng.random(300)
         batched.update(np.arange(300), init)
         for i in range(300):
             sequential.update(np.array([i]), init[i : i + 1])
-        for lb, ls in zip(batched.levels, sequential.levels):
+        for lb, ls in zip(state(batched), state(sequential)):
             np.testing.assert_array_equal(lb, ls)
         for _ in range(20):
             idx = rng.integers(0, 300, size=64)  # duplicates included: the last write wins
@@ -91,8 +91,55 @@ def test_batched_update_equals_sequential_updates_including_duplicates(branching
             batched.update(idx, val)
             for i, v in zip(idx, val):
                 sequential.update(np.array([i]), np.array([v]))
-            for lb, ls in zip(batched.levels, sequential.levels):
+            for lb, ls in zip(state(batched), state(sequential)):
                 np.testing.assert_array_equal(lb, ls)
+
+
+def test_sum_tree_nodes_stay_exact_sums_of_their_children_after_many_batches():
+    # Parents are recomputed from their children, never patched by differences: no drift to bound.
+    rng = np.random.default_rng(4)
+    tree = SumTree(5000)
+    for _ in range(2000):
+        tree.update(rng.integers(0, 5000, size=256), rng.random(256) * 10.0 ** rng.integers(-6, 4))
+    for parent, children in zip(tree.levels[:-1], tree.levels[1:]):
+        np.testing.assert_array_equal(parent, np.add.reduce(children.reshape(-1, tree.k), axis=1))
+    assert np.isclose(tree.total, tree.values().sum(), rtol=1e-12)
+
+
+@pytest.mark.parametrize("block", [1, 4, 32])
+def test_min_tree_is_exact_when_writes_raise_the_minimum(block):
+    # Every batch overwrites the current minimum with something larger (the re-scanned case) and also writes
+    # fresh values elsewhere; the root must always equal the minimum over the leaves.
+    rng = np.random.default_rng(5)
+    tree = MinTree(1000, block=block)
+    tree.update(np.arange(600), rng.random(600))  # leaves 600..999 empty (+inf)
+    leaves = np.full(1000, np.inf)
+    leaves[:600] = tree.values()[:600]
+    for _ in range(300):
+        idx = np.concatenate([[int(np.argmin(leaves))], rng.integers(0, 1000, size=15)])
+        val = rng.random(16) + rng.random() * (idx == idx[0])
+        tree.update(idx, val)
+        for i, v in zip(idx, val):
+            leaves[i] = v
+        assert tree.min == leaves.min()
+        np.testing.assert_array_equal(tree.values(), leaves)
+
+
+def test_last_occurrence_keeps_the_last_write_sorted_or_not():
+    for idx in (np.array([1, 1, 2, 5, 5, 5, 9]), np.array([5, 1, 9, 5, 1, 2, 5])):
+        val = np.arange(idx.size, dtype=float)
+        unique, kept = last_occurrence(idx, val)
+        expected = {int(i): float(v) for i, v in zip(idx, val)}  # dict: the last write wins
+        assert dict(zip(unique.tolist(), kept.tolist())) == expected
+        assert unique.tolist() == sorted(expected)
+
+
+def test_stratified_samples_come_out_sorted():
+    rng = np.random.default_rng(6)
+    tree = SumTree(100_000)
+    tree.update(np.arange(0, 100_000, 3), rng.random(33_334))
+    leaves = tree.sample_stratified(256, rng)
+    assert np.all(np.diff(leaves) >= 0) and np.all(leaves % 3 == 0)
 
 
 def test_bad_input_is_refused_with_the_value():

@@ -105,9 +105,9 @@ class ProportionalPrioritizer(Prioritizer):
 
     def sample(self, batch_size: int, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
         idx = self.sum_tree.sample_stratified(batch_size, rng)
-        p = self.sum_tree[idx]
-        weights = (p / self.min_tree.min) ** (-self.beta)
-        return idx, weights.astype(np.float32)
+        p = self.sum_tree.levels[-1][idx]  # indices from the tree itself: no range check needed
+        weights = np.power(p / self.min_tree.min, -self.beta, dtype=np.float32)
+        return idx, weights
 
     def update(self, indices: np.ndarray, td_abs: np.ndarray) -> None:
         priority = _priorities(td_abs, self.eps)
