@@ -14,6 +14,8 @@ ZARM_MODEL = "zarm_s622/zarm_s622.xml"
 JOINT_NAMES: tuple[str, ...] = tuple(f"joint{i}" for i in range(1, 7))
 FLANGE_SITE = "attachment_site"
 BASE_BODY = "base"
+HOME_Q = np.array([0.0, -1.5708, 1.5708, -1.5708, -1.5708, 0.0])
+"""The posture inverse kinematics starts from [rad]."""
 
 
 class ForwardKinematics:
@@ -60,3 +62,42 @@ class ForwardKinematics:
         T_world_flange = make_T(self.data.site_xmat[self.site_id].reshape(3, 3), self.data.site_xpos[self.site_id])
         T_world_base = make_T(self.data.xmat[self.base_id].reshape(3, 3), self.data.xpos[self.base_id])
         return invert(T_world_base) @ T_world_flange
+
+    def solve_ik(self, T_base_flange: np.ndarray, rng: np.random.Generator | None = None, tries: int = 8,
+                 tol: float = 1e-6) -> np.ndarray | None:
+        """Joint angles [rad] within the joint ranges that put the flange at `T_base_flange` (within `tol` m and
+        `tol`/0.2 rad), or None. Starts from the twin's home posture, then from random perturbations of it."""
+        from scipy.optimize import least_squares
+
+        from calibration.transforms import matrix_to_rotvec
+
+        rng = np.random.default_rng(0) if rng is None else rng
+        jids = [int(np.flatnonzero(self.model.jnt_qposadr == a)[0]) for a in self.qpos_adr]
+        lo, hi = self.model.jnt_range[jids, 0], self.model.jnt_range[jids, 1]
+
+        def residual(q: np.ndarray) -> np.ndarray:
+            T = self.T_base_flange(q)
+            return np.concatenate([T[:3, 3] - T_base_flange[:3, 3],
+                                   0.2 * matrix_to_rotvec(T_base_flange[:3, :3].T @ T[:3, :3])])
+
+        jp, jr = np.zeros((3, self.model.nv)), np.zeros((3, self.model.nv))
+        dofs = [int(self.model.jnt_dofadr[j]) for j in jids]
+
+        def jacobian(q: np.ndarray) -> np.ndarray:  # analytic site Jacobian (rotation part: small-error form)
+            self.T_base_flange(q)
+            self._mujoco.mj_comPos(self.model, self.data)
+            self._mujoco.mj_jacSite(self.model, self.data, jp, jr, self.site_id)
+            R_wb = self.data.xmat[self.base_id].reshape(3, 3)
+            return np.vstack([R_wb.T @ jp[:, dofs], 0.2 * T_base_flange[:3, :3].T @ R_wb.T @ jr[:, dofs]])
+
+        for k in range(tries):
+            q0 = np.clip(HOME_Q + (rng.uniform(-1.5, 1.5, 6) if k else 0.0), lo + 1e-3, hi - 1e-3)
+            sol = least_squares(residual, q0, jac=jacobian, bounds=(lo, hi), xtol=1e-12, ftol=1e-12, gtol=1e-12,
+                                max_nfev=300)
+            if np.max(np.abs(residual(sol.x))) < tol:
+                return sol.x
+        return None
+
+    def reachable(self, T_base_flange: np.ndarray) -> bool:
+        """Whether `solve_ik` finds joint angles for the pose (deterministic: seeded restarts)."""
+        return self.solve_ik(T_base_flange) is not None

@@ -7,6 +7,7 @@ about `distance_m`; each view puts the target at a random depth and image positi
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import NamedTuple
 
 import numpy as np
@@ -84,6 +85,92 @@ def random_target_pose(rng: np.random.Generator, target: Target, camera: CameraI
                 and np.all(uv[:, 1] > margin_px) and np.all(uv[:, 1] < camera.height - 1 - margin_px)):
             return T
     raise RuntimeError("could not place the target inside the image")
+
+
+PLAN_IMAGE_POSITIONS = ((0.5, 0.5), (0.22, 0.25), (0.78, 0.25), (0.78, 0.75), (0.22, 0.75))
+"""Where the view plan puts the target centre, as fractions of the image width and height."""
+
+
+def planned_target_pose(rng: np.random.Generator, k: int, n_views: int, target: Target, camera: CameraIntrinsics,
+                        distance_m: float = 0.9, depth_spread_m: float = 0.2, tilt_deg: tuple[float, float] = (30.0, 45.0),
+                        shrink: float = 1.0, margin_px: float = 20.0, phase: float = 0.0, tries: int = 200) -> np.ndarray:
+    """T_camera_target of view `k` of the documented view plan (`view_plan`), with a small random jitter.
+
+    View k: the target centre at image position `PLAN_IMAGE_POSITIONS[k % 5]` (centre, four points near the
+    image corners) and depth `distance_m + (-1, 0, 1)[(k // 5) % 3] * depth_spread_m` (15 views: every image
+    position at every depth); tilted away from facing the camera by `tilt_deg` (30-45 deg) about an in-plane
+    axis at angle `phase + 360 deg * ((7 k) mod n) / n` (every tilt direction once); spun about its normal by
+    `-90 + 180 * ((4 k) mod n) / (n - 1)` deg. Jitter: +-4 % of the image in position, +-3 cm in depth,
+    +-10 deg in spin. `shrink` (0-1] scales the image offset from the centre, the depth offset and the tilt
+    (a view the robot cannot reach is retried closer to the middle of the plan). When the corners leave the
+    image, the jitter is redrawn and the offsets shrink further.
+    """
+    corners = target.object_points(np.arange(target.max_corners))
+    extent = np.abs(corners[:, :2]).max()
+    square = np.array([[-extent, -extent, 0], [extent, -extent, 0], [extent, extent, 0], [-extent, extent, 0]])
+    fu, fv = PLAN_IMAGE_POSITIONS[k % len(PLAN_IMAGE_POSITIONS)]
+    level = (-1.0, 0.0, 1.0)[(k // len(PLAN_IMAGE_POSITIONS)) % 3]
+    az = phase + 2 * np.pi * ((k * 7) % n_views) / n_views
+    spin = np.radians(-90.0 + 180.0 * ((k * 4) % n_views) / max(n_views - 1, 1))
+    for attempt in range(tries):
+        f = shrink * (1.0 - 0.5 * attempt / tries)
+        tilt = np.radians(rng.uniform(*tilt_deg)) * f
+        axis = np.array([np.cos(az), np.sin(az), 0.0])
+        R = np.diag([1.0, -1.0, -1.0]) @ rotvec_to_matrix(axis * tilt) @ rotvec_to_matrix(
+            [0.0, 0.0, spin + np.radians(rng.uniform(-10.0, 10.0))])
+        z = distance_m + level * depth_spread_m * f + rng.uniform(-0.03, 0.03)
+        u = (0.5 + (fu - 0.5) * f + rng.uniform(-0.04, 0.04)) * camera.width
+        v = (0.5 + (fv - 0.5) * f + rng.uniform(-0.04, 0.04)) * camera.height
+        T = make_T(R, z * np.linalg.solve(camera.K, [u, v, 1.0]))
+        uv = camera.project(transform_points(T, square))
+        if (np.all(uv[:, 0] > margin_px) and np.all(uv[:, 0] < camera.width - 1 - margin_px)
+                and np.all(uv[:, 1] > margin_px) and np.all(uv[:, 1] < camera.height - 1 - margin_px)):
+            return T
+    raise RuntimeError("could not place the target inside the image")
+
+
+PLAN_SHRINK = (1.0, 0.85, 0.7, 0.55, 0.4)
+"""Successive `shrink` factors the view plan tries for a view that is unreachable or below the table."""
+
+
+def view_plan(rng: np.random.Generator, target: Target, camera: CameraIntrinsics, T_base_camera: np.ndarray,
+              T_flange_target: np.ndarray, n_views: int = 15, distance_m: float = 0.9,
+              reachable: Callable[[np.ndarray], bool] | None = None, min_height_m: float = 0.02) -> np.ndarray:
+    """(n, 4, 4) flange poses of the documented view plan (`planned_target_pose`), reachable and above the table.
+
+    A view whose target corners are below `min_height_m` in the base frame, or for which
+    `reachable(T_base_flange)` is False, is retried with the next `PLAN_SHRINK` factor (nearer the middle of
+    the plan, less tilt); if all fail, random views (`random_target_pose`) are drawn until one passes.
+    """
+    corners = target.object_points(np.arange(target.max_corners))
+    phase = rng.uniform(0.0, 2 * np.pi)
+
+    def ok(T_ct: np.ndarray) -> np.ndarray | None:
+        T_bf = T_base_camera @ T_ct @ invert(T_flange_target)
+        if transform_points(T_base_camera @ T_ct, corners)[:, 2].min() < min_height_m:
+            return None
+        return T_bf if reachable is None or reachable(T_bf) else None
+
+    poses = []
+    for k in range(n_views):
+        T_bf = None
+        for shrink in PLAN_SHRINK:
+            T_bf = ok(planned_target_pose(rng, k, n_views, target, camera, distance_m, shrink=shrink, phase=phase))
+            if T_bf is not None:
+                break
+        while T_bf is None:
+            T_bf = ok(random_target_pose(rng, target, camera, (distance_m - 0.2, distance_m + 0.2), 45.0))
+        poses.append(T_bf)
+    return np.asarray(poses)
+
+
+def planned_scenario(rng: np.random.Generator, target: Target, camera: CameraIntrinsics = DEFAULT_CAMERA,
+                     n_views: int = 15, distance_m: float = 0.9,
+                     reachable: Callable[[np.ndarray], bool] | None = None) -> Scenario:
+    """Like `random_scenario` (same mounts) with the flange poses of the documented `view_plan`."""
+    T_base_camera, T_flange_target = random_mounts(rng, distance_m)
+    return Scenario(T_base_camera, T_flange_target,
+                    view_plan(rng, target, camera, T_base_camera, T_flange_target, n_views, distance_m, reachable))
 
 
 def random_scenario(rng: np.random.Generator, target: Target, camera: CameraIntrinsics = DEFAULT_CAMERA,
