@@ -43,6 +43,9 @@ def _parser() -> argparse.ArgumentParser:
                    help="std of a smooth random image displacement per axis [px] (moves each corner ~this much)")
     s.add_argument("--seed", type=int, default=0)
     s.add_argument("--joints-only", action="store_true", help="write j1..j6 only (empty pose columns)")
+    s.add_argument("--plan", choices=("grid", "random"), default="grid",
+                   help="view plan: grid (five image positions x three depths, tilted 30-45 deg in every "
+                        "direction; default) or random (random depth, position and tilt up to 45 deg)")
     return p
 
 
@@ -118,7 +121,8 @@ def _synth(args: argparse.Namespace) -> int:
     from calibration.synth import write_synthetic_dataset
 
     truth = write_synthetic_dataset(args.output, target_kind=args.target, n_views=args.views,
-                                    noise_px=args.noise_px, seed=args.seed, joints_only=args.joints_only)
+                                    noise_px=args.noise_px, seed=args.seed, joints_only=args.joints_only,
+                                    plan=args.plan)
     t = truth["T_base_camera"]["translation_m"]
     print(f"wrote {args.views} views to {args.output}; true camera at {t[0]:.4f} {t[1]:.4f} {t[2]:.4f} m "
           f"(truth.yaml)")

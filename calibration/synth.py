@@ -2,9 +2,10 @@
 
 Scene (dm_control.mjcf): the robot-only MJCF at the world origin (world = base frame), a thin slab on
 `attachment_site` whose front face carries the target image (mesh with explicit texture coordinates), and a
-fixed camera placed with `calibration.mujoco_camera` from a T_base_camera and intrinsics. Flange poses are
-drawn like `calibration.simulate` (target facing the camera, depth 0.7-1.1 m, tilts up to 45 deg) and reached
-by numerical IK on the twin; views where the target is not fully detected (occluded by the arm) are redrawn.
+fixed camera placed with `calibration.mujoco_camera` from a T_base_camera and intrinsics. Flange poses follow
+the view plan of `calibration.simulate` (default "grid": five image positions x depths 0.7 / 0.9 / 1.1 m,
+tilted 30-45 deg in every direction; or "random") and are reached by numerical IK on the twin; views that are
+unreachable, below the table or not fully detected (occluded by the arm) are redrawn.
 Renders (MUJOCO_GL=egl) are noise-free; `noise_px` warps each image by a random smooth displacement field of
 that standard deviation per axis [px] (so each corner moves by about that much) and adds grey-level noise.
 """
@@ -27,9 +28,16 @@ from calibration.camera import CameraIntrinsics
 from calibration.detection import Detector
 from calibration.kinematics import FLANGE_SITE, JOINT_NAMES, ZARM_MODEL
 from calibration.mujoco_camera import mujoco_camera
-from calibration.simulate import random_mounts, random_target_pose
+from calibration.simulate import PLAN_SHRINK, planned_target_pose, random_mounts, random_target_pose
 from calibration.targets import Target
-from calibration.transforms import invert, make_T, matrix_to_quat_xyzw, matrix_to_rotvec, xyzw_to_wxyz
+from calibration.transforms import (
+    invert,
+    make_T,
+    matrix_to_quat_xyzw,
+    matrix_to_rotvec,
+    transform_points,
+    xyzw_to_wxyz,
+)
 
 CAMERA_NAME = "calibration_camera"
 TARGET_BODY = "target"
@@ -190,35 +198,72 @@ class SynthView(NamedTuple):
 
 
 def render_dataset(target: Target, camera: CameraIntrinsics, n_views: int, noise_px: float, seed: int,
-                   distance_m: float = 0.9) -> tuple[list[SynthView], np.ndarray, np.ndarray]:
+                   distance_m: float = 0.9, plan: str = "grid") -> tuple[list[SynthView], np.ndarray, np.ndarray]:
     """Render `n_views` detectable views of the target on the twin.
+
+    Args:
+        plan: "grid": the documented view plan (`calibration.simulate.planned_target_pose`: five image
+            positions x three depths, tilted 30-45 deg in every direction), each view retried (new jitter,
+            then nearer the middle of the plan: `PLAN_SHRINK`) while it is unreachable, below the table
+            (target corners under z = 2 cm) or not fully detected (occluded), then replaced by a random view; "random": every view drawn by
+            `calibration.simulate.random_target_pose` (depth 0.7-1.1 m, tilt up to 45 deg), redrawn until
+            usable.
 
     Returns:
         (views, T_base_camera, T_flange_target): the views and the true transforms (as compiled by MuJoCo).
     """
+    if plan not in ("grid", "random"):
+        raise ValueError(f"unknown view plan {plan!r}; available: grid, random")
     rng = np.random.default_rng(seed)
     T_base_camera, T_flange_target = random_mounts(rng, distance_m)
     twin = TwinRenderer(build_scene(target, camera, T_base_camera, T_flange_target), camera)
     detector = Detector(target, camera.K, camera.D)
+    corners = target.object_points(np.arange(target.max_corners))
+    phase = rng.uniform(0.0, 2 * np.pi)
+
+    def attempt(T_ct: np.ndarray, min_height_m: float | None) -> SynthView | None:
+        if min_height_m is not None and transform_points(T_base_camera @ T_ct, corners)[:, 2].min() < min_height_m:
+            return None
+        q = solve_ik(twin, T_base_camera @ T_ct @ invert(T_flange_target), rng)
+        if q is None:
+            return None
+        twin.set_joints(q)
+        rgb = twin.render()
+        det = detector.detect(cv2.cvtColor(rgb, cv2.COLOR_RGB2GRAY))
+        if not det.ok or len(det.ids) < target.max_corners:
+            return None  # the arm hides part of the target
+        noisy = displacement_noise(rgb, noise_px, rng)
+        if not detector.detect(cv2.cvtColor(noisy, cv2.COLOR_RGB2GRAY)).ok:
+            return None
+        return SynthView(cv2.cvtColor(noisy, cv2.COLOR_RGB2BGR), q, twin.T_base_flange())
+
+    def random_view() -> SynthView | None:
+        return attempt(random_target_pose(rng, target, camera, (distance_m - 0.2, distance_m + 0.2), 45.0),
+                       0.02 if plan == "grid" else None)
+
     views: list[SynthView] = []
     try:
-        for _ in range(60 * n_views):
-            if len(views) == n_views:
-                break
-            T_ct = random_target_pose(rng, target, camera, (distance_m - 0.2, distance_m + 0.2), 45.0)
-            q = solve_ik(twin, T_base_camera @ T_ct @ invert(T_flange_target), rng)
-            if q is None:
-                continue
-            twin.set_joints(q)
-            rgb = twin.render()
-            gray = cv2.cvtColor(rgb, cv2.COLOR_RGB2GRAY)
-            det = detector.detect(gray)
-            if not det.ok or len(det.ids) < target.max_corners:
-                continue  # the arm hides part of the target: draw another pose
-            noisy = displacement_noise(rgb, noise_px, rng)
-            if not detector.detect(cv2.cvtColor(noisy, cv2.COLOR_RGB2GRAY)).ok:
-                continue
-            views.append(SynthView(cv2.cvtColor(noisy, cv2.COLOR_RGB2BGR), q, twin.T_base_flange()))
+        if plan == "grid":
+            for k in range(n_views):
+                view = None
+                for shrink in np.repeat(PLAN_SHRINK, 2):  # two jitters per shrink factor (occlusion)
+                    view = attempt(planned_target_pose(rng, k, n_views, target, camera, distance_m, shrink=shrink,
+                                                       phase=phase), 0.02)
+                    if view is not None:
+                        break
+                for _ in range(60):
+                    if view is not None:
+                        break
+                    view = random_view()
+                if view is not None:
+                    views.append(view)
+        else:
+            for _ in range(60 * n_views):
+                if len(views) == n_views:
+                    break
+                view = random_view()
+                if view is not None:
+                    views.append(view)
         if len(views) < n_views:
             raise RuntimeError(f"only {len(views)} of {n_views} views could be rendered with the target visible")
         T_base_target = twin.T_base_target()
@@ -247,7 +292,7 @@ def default_target(kind: str) -> Target:
 
 def write_synthetic_dataset(out: str | Path, target_kind: str = "apriltag", n_views: int = 15,
                             noise_px: float = 0.5, seed: int = 0, joints_only: bool = False,
-                            camera: CameraIntrinsics = DEFAULT_SYNTH_CAMERA) -> dict:
+                            camera: CameraIntrinsics = DEFAULT_SYNTH_CAMERA, plan: str = "grid") -> dict:
     """Render a dataset folder in the input format, plus `truth.yaml` with the true transforms.
 
     Returns:
@@ -259,7 +304,7 @@ def write_synthetic_dataset(out: str | Path, target_kind: str = "apriltag", n_vi
 
     out = Path(out)
     target = default_target(target_kind)
-    views, T_base_camera, T_flange_target = render_dataset(target, camera, n_views, noise_px, seed)
+    views, T_base_camera, T_flange_target = render_dataset(target, camera, n_views, noise_px, seed, plan=plan)
     (out / "images").mkdir(parents=True, exist_ok=True)
     rows = []
     for i, v in enumerate(views):
@@ -268,7 +313,7 @@ def write_synthetic_dataset(out: str | Path, target_kind: str = "apriltag", n_vi
         rows.append({"image": name, "T_base_flange": None if joints_only else v.T_base_flange, "q": v.q})
     write_dataset_files(out, camera, target, rows)
     truth = {"T_base_camera": transform_dict(T_base_camera), "T_flange_target": transform_dict(T_flange_target),
-             "seed": seed, "views": n_views, "noise_px": noise_px, "target": target.to_dict(),
+             "seed": seed, "views": n_views, "noise_px": noise_px, "plan": plan, "target": target.to_dict(),
              "note": "true transforms of the rendered scene (T_base_camera: the compiled MuJoCo camera converted "
                      "to the OpenCV optical frame; T_flange_target: target body in the attachment_site frame)"}
     (out / "truth.yaml").write_text(yaml.safe_dump(truth, sort_keys=False, default_flow_style=None))

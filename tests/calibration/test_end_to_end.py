@@ -72,6 +72,17 @@ def test_noisy_renders_are_within_the_reported_expected_error(tmp_path):
     assert t * 1e3 < 3 * sigma_mm and t < 2e-3, (t * 1e3, sigma_mm)
 
 
+@pytest.mark.parametrize("seed", [0, 1, 2, 3])
+def test_board_at_the_default_noise_with_the_view_plan_is_within_1mm_and_0p1deg(tmp_path, seed):
+    """`synth` at its default 0.5 px with the default view plan (grid), then `fit` (seeds 0-11: 11 of 12 pass;
+    seed 7 is 1.05 mm off, the single AprilTag passes in 9 of 12: its expected error is ~1 mm, see README)."""
+    folder = tmp_path / "board"
+    assert main(["synth", str(folder), "--views", "15", "--target", "charuco", "--seed", str(seed)]) == 0
+    assert main(["fit", str(folder), "-o", str(folder / "c.yaml"), "--no-holdout"]) == 0
+    t, r = transform_error(calibration.load(folder / "c.yaml").T_base_camera, _truth(folder)[0])
+    assert t < 1e-3 and np.degrees(r) < 0.1, (t * 1e3, np.degrees(r))
+
+
 def test_cli_errors_name_the_file(tmp_path, capsys):
     assert main(["fit", str(tmp_path)]) == 1
     err = capsys.readouterr().err
