@@ -10,10 +10,33 @@ import time
 from pathlib import Path
 
 import gymnasium as gym
+import mink
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 import zarm_envs  # noqa: E402,F401
+
+
+def iteration_cost(controller, seeds: list[tuple[np.ndarray, np.ndarray, np.ndarray]], calls: int = 20) -> dict:
+    """Time of one IK iteration [us]: mink.solve_ik vs the controller's own assembly of the same QP."""
+    totals = {"mink_solve_ik_us": 0.0, "ours_us": 0.0}
+    configuration, dt = controller.configuration, controller.control_dt
+    limits = controller.limits_for("iteration")
+    for q_seed, target, quat in seeds:
+        qpos = configuration.q.copy()
+        qpos[controller._qadr] = q_seed
+        configuration.update(qpos)
+        controller.frame_task.set_target(mink.SE3.from_rotation_and_translation(mink.SO3(quat), target))
+        for name in ("mink_solve_ik_us", "ours_us"):
+            t0 = time.perf_counter()
+            for _ in range(calls):
+                if name == "ours_us":
+                    controller.qp_displacement("iteration", controller.collision_limit)
+                else:
+                    mink.solve_ik(configuration, controller.tasks, dt, "daqp", damping=controller.settings.damping,
+                                  limits=limits)
+            totals[name] += time.perf_counter() - t0
+    return {k: 1e6 * v / (calls * len(seeds)) for k, v in totals.items()}
 
 
 def measure(env_id: str, steps: int, repeats: int) -> dict:
@@ -23,7 +46,11 @@ def measure(env_id: str, steps: int, repeats: int) -> dict:
     timers = {"ik": 0.0, "physics": 0.0}
     solve, simulate = controller.solve, robot.simulate
 
+    seeds = []
+
     def timed_solve(*args, **kwargs):
+        if len(seeds) < 200 and len(iterations) % 10 == 0:
+            seeds.append((np.array(args[0]), np.array(args[1]), np.array(args[2])))
         t0 = time.perf_counter()
         result = solve(*args, **kwargs)
         timers["ik"] += time.perf_counter() - t0
@@ -52,7 +79,9 @@ def measure(env_id: str, steps: int, repeats: int) -> dict:
         ik_share.append(timers["ik"] / elapsed)
         physics_share.append(timers["physics"] / elapsed)
     rate = statistics.median(rates)
+    controller.solve = solve
     return {
+        **iteration_cost(controller, seeds),
         "steps_per_s": rate,
         "ik_us_per_step": 1e6 * statistics.median(ik_share) / rate,
         "ik_share": statistics.median(ik_share),

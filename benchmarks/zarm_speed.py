@@ -5,8 +5,9 @@
 The anchor runs in its own venv (benchmarks/.anchor-venv, built on first use). Each round runs the anchor
 and then ours on the same machine (seeded random actions, resets included, median of the repeats), and
 the ratio is taken within the round, so load that changes between rounds cancels out. Printed: every
-round's ratios, then the median round with the IK time per step, the IK iterations per step and the IK
-residual (median and p99) over the random rollout.
+round's ratios, then the median round with the IK time per step, the IK iterations per step, the IK
+residual (median and p99) over the random rollout, and the time of one IK iteration on 200 of the
+rollout's states: `mink.solve_ik` against our assembly of the same QP.
 """
 
 from __future__ import annotations
@@ -38,8 +39,8 @@ def main() -> None:
     print(f"\n{args.rounds} rounds x {args.repeats} x {args.steps} random steps per env, resets included; "
           "ratio = ours / anchor FetchPush-v4 (mujoco 3.11) within a round\n")
     print("| env | ratio median (min-max over rounds) | steps/s (anchor) | IK us/step | IK share | physics share "
-          "| IK iterations median / p99 | IK residual mm median / p99 |")
-    print("|---|---|---|---|---|---|---|---|")
+          "| IK iterations median / p99 | IK residual mm median / p99 | one IK iteration: mink.solve_ik / ours [us] |")
+    print("|---|---|---|---|---|---|---|---|---|")
     for env_id in ids:
         median = statistics.median(ratios[env_id])
         anchor, ours = min(rounds, key=lambda r: abs(r[1][env_id]["steps_per_s"] / r[0] - median))
@@ -47,7 +48,8 @@ def main() -> None:
         print(f"| {env_id} | **{median:.2f}x** ({min(ratios[env_id]):.2f}-{max(ratios[env_id]):.2f}) "
               f"| {r['steps_per_s']:.0f} ({anchor:.0f}) | {r['ik_us_per_step']:.0f} | {100 * r['ik_share']:.0f} % "
               f"| {100 * r['physics_share']:.0f} % | {r['ik_iterations_median']:.0f} / {r['ik_iterations_p99']:.0f} "
-              f"| {r['ik_residual_mm_median']:.2f} / {r['ik_residual_mm_p99']:.2f} |")
+              f"| {r['ik_residual_mm_median']:.2f} / {r['ik_residual_mm_p99']:.2f} "
+              f"| {r['mink_solve_ik_us']:.0f} / {r['ours_us']:.0f} |")
 
 
 if __name__ == "__main__":
