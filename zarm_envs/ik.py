@@ -153,6 +153,7 @@ class CartesianController:
             )
         self._q = model.qpos0.copy()
         self._posture_error = np.zeros(model.nv)
+        self._no_rows = np.zeros((0, model.nv))
         self._to_upper, self._from_lower = np.zeros(model.nv), np.zeros(model.nv)
         vector_types = (mujoco.mjtJoint.mjJNT_HINGE, mujoco.mjtJoint.mjJNT_SLIDE)
         self._vector_joints = model.nq == model.nv and all(t in vector_types for t in model.jnt_type)
@@ -212,7 +213,8 @@ class CartesianController:
             if displacement is None:  # infeasible limits (e.g. seeded in contact): keep the best so far
                 break
             self.configuration.integrate_inplace(displacement, 1.0)
-            self.step_velocity_limit.used[:] = self.configuration.q[self._qadr] - q_seed
+            if speed_limit == "step":
+                self.step_velocity_limit.used[:] = data.qpos[self._qadr] - q_seed
             iterations += 1
             previous, error = error, float(np.linalg.norm(data.site_xpos[self._tcp] - target_pos))
             if previous - error < 1e-5:  # no progress: a limit holds the TCP back
@@ -237,7 +239,8 @@ class CartesianController:
         # Objective: the frame task's weighted residual and the posture task's (its Jacobian is I).
         jac, err, mu = self.frame_task.compute_qp_residual(configuration)
         posture = self.posture_task
-        mujoco.mj_differentiatePos(configuration.model, self._posture_error, 1.0, posture.target_q, configuration.q)
+        qpos = configuration.data.qpos
+        mujoco.mj_differentiatePos(configuration.model, self._posture_error, 1.0, posture.target_q, qpos)
         posture_err = posture.cost * (-posture.gain * self._posture_error)
         mu += posture.lm_damping * float(posture_err @ posture_err)
         hessian = jac.T @ jac
@@ -252,10 +255,13 @@ class CartesianController:
                 near = np.isfinite(constraint.h)  # mink leaves pairs beyond the detection distance at +inf
                 rows.append(constraint.G[near])
                 bounds.append(constraint.h[near])
-        matrix = np.vstack(rows) if rows else np.zeros((0, nv))
-        bupper = np.concatenate([upper, *bounds])
-        blower = np.concatenate([lower, np.full(len(bupper) - nv, -_DAQP_INF)])
-        x, _, exitflag, _ = daqp.solve(hessian, gradient, matrix, bupper, blower)
+        if rows:
+            matrix = np.vstack(rows)
+            upper = np.concatenate([upper, *bounds])
+            lower = np.concatenate([lower, np.full(len(matrix), -_DAQP_INF)])
+        else:
+            matrix = self._no_rows
+        x, _, exitflag, _ = daqp.solve(hessian, gradient, matrix, upper, lower)
         return np.asarray(x) if exitflag > 0 else None
 
     def _box(self, speed_limit: str) -> tuple[np.ndarray, np.ndarray]:
