@@ -25,7 +25,9 @@ camera positions [mm] and rotation angle [deg].
 same trials, from the Fisher information of the full model (0.5 px corners; per-view flange poses as
 nuisance parameters with the robot pose noise as prior; 12 shared parameters), sampled from each trial's
 bound. "best closed form / bound" is the largest median ratio any unbiased estimator could reach over the
-best closed form; "ours RMS / bound RMS" is our efficiency (1.0 = at the bound).
+best closed form; "ours RMS / bound RMS" is our efficiency (1.0 = at the bound). A diagnostic row gives the
+best closed form when fed the *true* target poses (with the same recorded flange poses): it checks that the
+closed forms are called the right way round, and shows that their error comes from the per-view PnP.
 
 Exit 1 if ours (the better of our rows) is not >= 10x more accurate (median translation) than the best
 closed form in every row of the view-plan geometry.
@@ -50,7 +52,7 @@ from calibration.problem import View
 from calibration.simulate import DEFAULT_CAMERA, Scenario, corner_views, planned_scenario, random_scenario
 from calibration.solver import FitOptions, fit, solve_pnp
 from calibration.targets import AprilTagTarget, CharucoTarget
-from calibration.transforms import transform_error
+from calibration.transforms import invert, transform_error
 
 TARGETS = {
     "AprilTag tag36h11, 80 mm": AprilTagTarget("tag36h11", 0, 0.08),
@@ -124,13 +126,16 @@ def run(trials: int, geometries: tuple[str, ...] = GEOMETRIES) -> tuple[list[str
                         errs["ours + pose-noise model"].append((e[0] * 1e3, np.degrees(e[1])))
                     T_ct = [solve_pnp(v, DEFAULT_CAMERA) for v in views]
                     T_bf = [v.T_base_flange for v in views]
+                    T_ct_true = [invert(scenario.T_base_camera) @ T @ scenario.T_flange_target
+                                 for T in scenario.T_base_flange]
                     for m in ALL_METHODS:
-                        try:
-                            T_bc, _ = closed_form(m, T_bf, T_ct)
-                            e = transform_error(T_bc, scenario.T_base_camera)
-                            errs[m].append((e[0] * 1e3, np.degrees(e[1])))
-                        except (cv2.error, SolverError):  # a failed closed form counts as infinitely wrong
-                            errs[m].append((np.inf, np.inf))
+                        for key, poses in ((m, T_ct), (f"{m} fed the true T_camera_target", T_ct_true)):
+                            try:
+                                T_bc, _ = closed_form(m, T_bf, poses)
+                                e = transform_error(T_bc, scenario.T_base_camera)
+                                errs.setdefault(key, []).append((e[0] * 1e3, np.degrees(e[1])))
+                            except (cv2.error, SolverError):  # a failed closed form counts as infinitely wrong
+                                errs.setdefault(key, []).append((np.inf, np.inf))
                 stats = {m: (np.median(np.asarray(v), axis=0), np.percentile(np.asarray(v), 95, axis=0))
                          for m, v in errs.items()}
                 bt, br = camera_error_samples(bounds, np.random.default_rng(7))
@@ -146,6 +151,11 @@ def run(trials: int, geometries: tuple[str, ...] = GEOMETRIES) -> tuple[list[str
                              else f"{m} (best closed form)" if m == best else m)
                     lines.append(f"| {tname} | {cname} | {label} | {med[0]:.2f} | {p95[0]:.2f} | {med[1]:.3f} | "
                                  f"{p95[1]:.3f} |")
+                fed = min((m for m in stats if m.endswith("fed the true T_camera_target")), key=lambda m: stats[m][0][0])
+                med, p95 = stats[fed]
+                lines.append(f"| {tname} | {cname} | {fed} (diagnostic: the closed forms' input convention is right, "
+                             f"their error comes from the per-view PnP) | {med[0]:.2f} | {p95[0]:.2f} | {med[1]:.3f} | "
+                             f"{p95[1]:.3f} |")
                 for m in ours:
                     ratio_t = stats[best][0][0] / stats[m][0][0]
                     ratio_r = best_r / stats[m][0][1]
