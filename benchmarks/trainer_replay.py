@@ -3,6 +3,8 @@
 Both trees hold the same 1M random priorities. One "step" = stratified sampling of 256 leaves, reading their
 priorities (and the min for IS weights), then writing 256 new priorities. The loop tree is the textbook
 version: a Python loop over the batch, each sample descending the tree and each update walking to the root.
+The three are timed in alternating rounds (so a change of machine load hits all of them alike); the table
+gives the median over the rounds of each one's time per step and of the per-round speed-up.
 
     python benchmarks/trainer_replay.py              # 1M slots, batch 256
     python benchmarks/trainer_replay.py --slots 100000 --steps 200
@@ -73,7 +75,8 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--slots", type=int, default=1_000_000)
     parser.add_argument("--batch", type=int, default=256)
-    parser.add_argument("--steps", type=int, default=100)
+    parser.add_argument("--steps", type=int, default=100, help="steps per round (the loop tree: a tenth)")
+    parser.add_argument("--rounds", type=int, default=5)
     args = parser.parse_args()
     rng = np.random.default_rng(0)
     priorities = rng.random(args.slots) + 1e-3
@@ -113,16 +116,22 @@ def main() -> None:
         for i, p in zip(idx, rng.random(args.batch)):
             slow.update(i, (p + 1e-6) ** alpha)
 
-    t_fast = time_steps(fast_step, args.steps)
-    t_rank = time_steps(rank_step, args.steps)
-    t_slow = time_steps(slow_step, max(5, args.steps // 10))
-    print(f"slots {args.slots}, batch {args.batch} (loop tree built in {build_s:.2f} s)")
-    print("| tree | sample + update of one batch [ms] | speed-up vs loop |")
+    times: dict[str, list[float]] = {"fast": [], "rank": [], "slow": []}
+    for _ in range(args.rounds):
+        times["fast"].append(time_steps(fast_step, args.steps))
+        times["rank"].append(time_steps(rank_step, args.steps))
+        times["slow"].append(time_steps(slow_step, max(5, args.steps // 10)))
+    t_fast, t_rank, t_slow = (float(np.median(times[k])) for k in ("fast", "rank", "slow"))
+    up_fast = float(np.median(np.divide(times["slow"], times["fast"])))
+    up_rank = float(np.median(np.divide(times["slow"], times["rank"])))
+    rounds = ", ".join(f"{s / f:.1f}x" for s, f in zip(times["slow"], times["fast"]))
+    print(f"slots {args.slots}, batch {args.batch}, {args.rounds} rounds (loop tree built in {build_s:.2f} s)")
+    print("| tree | sample + update of one batch [ms] | speed-up vs loop (median of rounds) |")
     print("|---|---|---|")
     print(f"| per-sample Python loop sum/min-tree | {t_slow * 1e3:.2f} | 1.0x |")
-    print(f"| vectorised sum/min-tree (pher-prop) | {t_fast * 1e3:.3f} | {t_slow / t_fast:.1f}x |")
-    print(f"| rank-based, argsort every 40 updates amortised (pher-rank) | {t_rank * 1e3:.3f} | {t_slow / t_rank:.1f}x |")
-
+    print(f"| vectorised sum/min-tree (pher-prop) | {t_fast * 1e3:.3f} | {up_fast:.1f}x |")
+    print(f"| rank-based, re-sorted every 40 updates, amortised (pher-rank) | {t_rank * 1e3:.3f} | {up_rank:.1f}x |")
+    print(f"pher-prop speed-up per round: {rounds}")
 
 if __name__ == "__main__":
     main()

@@ -101,3 +101,25 @@ def test_state_round_trip_gives_the_same_samples(kind):
     ib, wb = b.sample(32, np.random.default_rng(5))
     np.testing.assert_array_equal(ia, ib)
     np.testing.assert_array_equal(wa, wb)
+
+
+def test_rank_merge_keeps_the_order_sorted_and_complete():
+    # Re-sorting only what moved since the last sort must give a full descending order of the filled slots.
+    rng = np.random.default_rng(7)
+    prio = RankPrioritizer(5000, alpha=0.6, sort_every=4)
+    prio.add(np.arange(3000))
+    prio.update(np.arange(3000), rng.random(3000))
+    checked = 0
+    for step in range(60):
+        if step % 10 == 0:
+            prio.add(3000 + (np.arange(50) + 50 * (step // 10)) % 2000)  # new slots, with ties at the top
+        idx, _ = prio.sample(64, rng)
+        if prio._updates_since_sort == 0:  # this sample re-sorted (merged) the ranks
+            order = prio._order
+            np.testing.assert_array_equal(np.sort(order), np.flatnonzero(prio.priority > 0))  # each slot once
+            p = prio.priority[order]
+            assert np.all(p[:-1] >= p[1:]), step  # descending
+            np.testing.assert_array_equal(prio._order_key, -p)
+            checked += 1
+        prio.update(idx, rng.random(64) * rng.choice([0.01, 1.0, 100.0]))
+    assert checked >= 15

@@ -6,7 +6,7 @@ from scipy import stats
 
 from zarm_envs.trainer.errors import ReplayError
 from zarm_envs.trainer.prioritized import ProportionalPrioritizer
-from zarm_envs.trainer.sum_tree import MinTree, SumTree, last_occurrence
+from zarm_envs.trainer.sum_tree import MinTree, SumTree, last_occurrence, row_sums
 
 
 @pytest.mark.parametrize("branching", [2, 16])
@@ -102,7 +102,7 @@ def test_sum_tree_nodes_stay_exact_sums_of_their_children_after_many_batches():
     for _ in range(2000):
         tree.update(rng.integers(0, 5000, size=256), rng.random(256) * 10.0 ** rng.integers(-6, 4))
     for parent, children in zip(tree.levels[:-1], tree.levels[1:]):
-        np.testing.assert_array_equal(parent, np.add.reduce(children.reshape(-1, tree.k), axis=1))
+        np.testing.assert_array_equal(parent, row_sums(children.reshape(-1, tree.k)))
     assert np.isclose(tree.total, tree.values().sum(), rtol=1e-12)
 
 

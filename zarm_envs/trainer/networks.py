@@ -9,10 +9,15 @@ from torch import nn
 
 
 def mlp(in_dim: int, out_dim: int, hidden: tuple[int, ...]) -> nn.Sequential:
-    """Linear-ReLU stack ending in a linear layer."""
+    """Linear-ReLU stack ending in a linear layer.
+
+    The ReLUs work in place on the linear layer's fresh output (which its backward does not need): the same
+    values and gradients with one 256 x 256 buffer fewer per layer and pass, which at batch 256 is a few
+    percent of an update.
+    """
     layers: list[nn.Module] = []
     for width in hidden:
-        layers += [nn.Linear(in_dim, width), nn.ReLU()]
+        layers += [nn.Linear(in_dim, width), nn.ReLU(inplace=True)]
         in_dim = width
     layers.append(nn.Linear(in_dim, out_dim))
     return nn.Sequential(*layers)

@@ -110,9 +110,12 @@ class ProportionalPrioritizer(Prioritizer):
         return idx, weights
 
     def update(self, indices: np.ndarray, td_abs: np.ndarray) -> None:
-        priority = _priorities(td_abs, self.eps)
-        self.max_priority = max(self.max_priority, float(priority.max()))
-        leaves, values = last_occurrence(self.sum_tree.check_indices(indices), priority**self.alpha)
+        priority, largest = _priorities(td_abs, self.eps)
+        self.max_priority = max(self.max_priority, largest)
+        indices = np.asarray(indices, dtype=np.int64).reshape(-1)
+        leaves, values = last_occurrence(indices, priority**self.alpha)  # sorted, unique
+        if leaves.size and (leaves[0] < 0 or leaves[-1] >= self.capacity):
+            self.sum_tree.check_indices(leaves)  # raises with the offending index
         self.sum_tree.write_unique(leaves, values)  # both trees share the checked, deduplicated batch
         self.min_tree.write_unique(leaves, values)
 
@@ -135,12 +138,16 @@ class ProportionalPrioritizer(Prioritizer):
 
 
 class RankPrioritizer(Prioritizer):
-    """P(rank r) = r^-alpha / sum_{k<=N} k^-alpha, ranks by |delta| descending, kept current by argsort.
+    """P(rank r) = r^-alpha / sum_{k<=N} k^-alpha, ranks by |delta| descending, kept current by re-sorting.
 
-    The ranks are re-sorted (one stable ``np.argsort`` of the previous order) at the first sample after new
-    transitions arrived, and after every ``sort_every`` priority updates. Sampling is stratified over the power law: the probability mass is
-    cut into ``batch_size`` equal strata and one rank is drawn from each by inverse CDF, so the ranks follow
-    the power law exactly (marginally).
+    The ranks are refreshed at the first sample after new transitions arrived, and after every ``sort_every``
+    priority updates. A refresh re-sorts only what moved: the transitions written since the last one are taken
+    out of the rank order (the rest is still sorted, its priorities unchanged), sorted among themselves, and
+    merged back by binary search; ties put the moved transitions first (so new transitions, which enter with
+    the maximum priority, lead their tie). When more than 1/8 of the transitions moved, or on the first
+    refresh, it sorts everything. Sampling is stratified over the power law: the probability mass is cut into
+    ``batch_size`` equal strata and one rank is drawn from each by inverse CDF, so the ranks follow the power
+    law exactly (marginally).
     """
 
     def __init__(self, capacity: int, alpha: float = 0.6, eps: float = 1e-6, sort_every: int = 40) -> None:
@@ -152,7 +159,9 @@ class RankPrioritizer(Prioritizer):
         self.max_priority = 1.0
         self._cdf = np.cumsum(np.arange(1, capacity + 1, dtype=np.float64) ** -self.alpha)
         self._order = np.zeros(0, dtype=np.int64)
+        self._order_key = np.zeros(0, dtype=np.float64)  # -priority of _order at the last sort (ascending)
         self._pending = np.zeros(0, dtype=np.int64)
+        self._moved: list[np.ndarray] = []  # transitions re-prioritised since the last sort
         self._dirty = True
         self._updates_since_sort = 0
 
@@ -162,15 +171,29 @@ class RankPrioritizer(Prioritizer):
         if fresh.size:
             self._pending = np.concatenate([self._pending, fresh])
         self.priority[indices] = self.max_priority
+        self._moved.append(indices)
         self._dirty = True
 
     def _sort(self) -> None:
-        # Candidates in the previous rank order (new slots first): only the transitions updated since the last
-        # sort are out of place, and a stable sort (timsort) of a nearly sorted array is about 5x faster than
-        # sorting from scratch. Ties keep their previous order, so the result is deterministic.
-        candidates = np.concatenate([self._pending, self._order])
-        self._order = candidates[np.argsort(-self.priority[candidates], kind="stable")]
+        fresh, moved = self._pending, np.unique(np.concatenate([self._pending, *self._moved]))
+        if self._order.size == 0 or 8 * moved.size > self._order.size + fresh.size:
+            # Everything, from the previous order (new slots first): a stable sort (timsort) of a nearly
+            # sorted array is several times faster than from scratch, and ties keep their previous order.
+            candidates = np.concatenate([fresh, self._order])
+            self._order = candidates[np.argsort(-self.priority[candidates], kind="stable")]
+            self._order_key = -self.priority[self._order]
+        else:
+            is_moved = np.zeros(self.capacity, dtype=bool)
+            is_moved[moved] = True
+            stay = ~is_moved[self._order]
+            kept, kept_key = self._order[stay], self._order_key[stay]
+            moved = moved[np.argsort(-self.priority[moved], kind="stable")]
+            moved_key = -self.priority[moved]
+            at = np.searchsorted(kept_key, moved_key, side="left")  # before kept ones of equal priority
+            self._order = np.insert(kept, at, moved)
+            self._order_key = np.insert(kept_key, at, moved_key)
         self._pending = np.zeros(0, dtype=np.int64)
+        self._moved = []
         self._dirty = False
         self._updates_since_sort = 0
 
@@ -186,26 +209,30 @@ class RankPrioritizer(Prioritizer):
         n = self.n
         if n == 0:
             raise ReplayError("cannot sample from an empty replay buffer")
-        total = self._cdf[n - 1]
-        mass = (np.arange(batch_size) + rng.random(batch_size)) / batch_size * total
+        mass = rng.random(batch_size)
+        mass += np.arange(batch_size)
+        mass *= self._cdf[n - 1] / batch_size
         return np.minimum(np.searchsorted(self._cdf[:n], mass, side="right"), n - 1)
 
     def sample(self, batch_size: int, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
         ranks = self.sample_ranks(batch_size, rng)
-        weights = ((ranks + 1) / self.n) ** (self.alpha * self.beta)
-        return self._order[ranks], weights.astype(np.float32)
+        weights = np.power((ranks + 1) / self.n, self.alpha * self.beta, dtype=np.float32)
+        return self._order[ranks], weights
 
     def update(self, indices: np.ndarray, td_abs: np.ndarray) -> None:
-        priority = _priorities(td_abs, self.eps)
-        self.max_priority = max(self.max_priority, float(priority.max()))
-        self.priority[np.asarray(indices, dtype=np.int64)] = priority
+        priority, largest = _priorities(td_abs, self.eps)
+        self.max_priority = max(self.max_priority, largest)
+        indices = np.asarray(indices, dtype=np.int64)
+        self.priority[indices] = priority
+        self._moved.append(indices)
         self._updates_since_sort += 1
 
     def state_dict(self) -> dict[str, Any]:
         filled = np.flatnonzero(self.priority > 0)
+        moved = np.concatenate([np.zeros(0, dtype=np.int64), *self._moved])
         return {"indices": filled, "values": self.priority[filled].copy(), "max_priority": self.max_priority,
-                "order": self._order.copy(), "pending": self._pending.copy(), "dirty": self._dirty,
-                "updates_since_sort": self._updates_since_sort}
+                "order": self._order.copy(), "order_key": self._order_key.copy(), "pending": self._pending.copy(),
+                "moved": moved, "dirty": self._dirty, "updates_since_sort": self._updates_since_sort}
 
     def load_state_dict(self, state: dict[str, Any]) -> None:
         self.priority[:] = 0
@@ -213,16 +240,24 @@ class RankPrioritizer(Prioritizer):
         self.max_priority = float(state["max_priority"])
         self._order = np.asarray(state["order"], dtype=np.int64)
         self._pending = np.asarray(state.get("pending", np.zeros(0)), dtype=np.int64)
+        if "order_key" in state:
+            self._order_key = np.asarray(state["order_key"], dtype=np.float64)
+            self._moved = [np.asarray(state["moved"], dtype=np.int64)]
+        else:  # a checkpoint from before the merge: the next sort re-sorts everything
+            self._order_key = -self.priority[self._order]
+            self._moved = [self._order.copy()]
         self._dirty = bool(state["dirty"])
         self._updates_since_sort = int(state["updates_since_sort"])
 
 
-def _priorities(td_abs: np.ndarray, eps: float) -> np.ndarray:
-    """|delta| + eps, refusing NaN or inf (which would corrupt the trees)."""
-    priority = np.abs(np.asarray(td_abs, dtype=np.float64)) + eps
-    if not np.all(np.isfinite(priority)):
+def _priorities(td_abs: np.ndarray, eps: float) -> tuple[np.ndarray, float]:
+    """|delta| + eps and its maximum, refusing NaN or inf (which would corrupt the trees)."""
+    priority = np.abs(np.asarray(td_abs, dtype=np.float64))
+    priority += eps
+    largest = float(priority.max())  # NaN if any is NaN, inf if any is inf
+    if not np.isfinite(largest):
         raise ReplayError(f"TD errors must be finite, got {priority[~np.isfinite(priority)][0]!r}")
-    return priority
+    return priority, largest
 
 
 def make_prioritizer(replay: str, capacity: int, alpha: float, eps: float, sort_every: int) -> Prioritizer:

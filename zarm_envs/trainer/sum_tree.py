@@ -7,9 +7,8 @@ levels deep. Every operation handles a whole batch at once with a few numpy call
 per-sample Python loop. At a batch of 256 the cost is the number of numpy calls and how long their inner
 loops are, not arithmetic, which decides the shape of the code:
 
-* a parent is recomputed from its K children (``np.add.reduce`` over the row: exact and deterministic, the
-  same bits whether a node is refreshed alone or in a batch), never patched by a difference, so the tree
-  never drifts and needs no rebuild;
+* a parent is recomputed from its K children (``row_sums``: the same bits whether a node is refreshed alone
+  or in a batch), never patched by a difference, so the tree never drifts and needs no rebuild;
 * the descent gathers the 256 rows of children, forms their exclusive prefix sums with one matrix product
   (BLAS) in the transposed (K, 256) layout, and counts ``prefix <= mass`` down the columns, so every
   elementwise call runs one long inner loop instead of 256 short ones.
@@ -37,6 +36,14 @@ RECOMPUTE_NODES = 256
 """Levels of at most this many nodes are recomputed whole on an update (fewer calls than gather + scatter)."""
 
 
+def row_sums(rows: np.ndarray) -> np.ndarray:
+    """Sum of each row of a C-contiguous 2-D array; every row is summed by the same loop, so a row's sum does not
+    depend on the other rows (a BLAS product with a vector of ones is faster still but not reproducible that
+    way). ``einsum`` runs this about 2x faster than ``np.add.reduce(axis=1)``, which calls its inner loop once per
+    16-element row."""
+    return np.einsum("ij->i", rows)
+
+
 def last_occurrence(indices: np.ndarray, values: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Deduplicate a batch keeping the last value written to each index (as a sequential loop would).
 
@@ -58,6 +65,14 @@ def check_leaf_indices(indices: np.ndarray, capacity: int) -> np.ndarray:
         bad = indices[(indices < 0) | (indices >= capacity)][0]
         raise ReplayError(f"leaf index {bad} outside [0, {capacity})")
     return indices
+
+
+_ARANGE = np.arange(4096, dtype=np.float64)
+
+
+def _arange(n: int) -> np.ndarray:
+    """0, 1, ..., n - 1 as float64 (a view of a shared table for the usual batch sizes)."""
+    return _ARANGE[:n] if n <= _ARANGE.size else np.arange(n, dtype=np.float64)
 
 
 class SumTree:
@@ -101,7 +116,7 @@ class SumTree:
         if indices.size == 0:
             return
         values = np.broadcast_to(np.asarray(values, dtype=np.float64).reshape(-1), indices.shape)
-        if not np.all(np.isfinite(values)) or values.min() < 0:
+        if not np.isfinite(values.sum()) or values.min() < 0:  # a NaN or inf anywhere makes the sum NaN or inf
             raise ReplayError(f"priorities must be finite and >= 0, got min {values.min()!r}")
         self.write_unique(*last_occurrence(indices, values))
 
@@ -111,12 +126,12 @@ class SumTree:
         for d in range(self.depth - 1, -1, -1):
             if self.levels[d].size <= RECOMPUTE_NODES:
                 # Small levels: recomputing the whole level is fewer numpy calls than gather + scatter.
-                np.add.reduce(self._rows[d + 1], axis=1, out=self.levels[d])
+                self.levels[d][:] = row_sums(self._rows[d + 1])
                 continue
             # Siblings share a parent, which then appears more than once; every write stores the same value
             # (its children are final), so no deduplication is needed.
             nodes = nodes >> self._shift
-            self.levels[d][nodes] = np.add.reduce(np.take(self._rows[d + 1], nodes, axis=0), axis=1)
+            self.levels[d][nodes] = row_sums(self._rows[d + 1].take(nodes, axis=0))
 
     def __getitem__(self, indices: np.ndarray) -> np.ndarray:
         return self.levels[self.depth][self.check_indices(indices)]
@@ -202,7 +217,7 @@ class SumTree:
             ``p_i / total`` (marginally).
         """
         mass = rng.random(batch_size)
-        mass += np.arange(batch_size)
+        mass += _arange(batch_size)
         mass *= self.total / batch_size
         return self.find_prefix(mass)
 
