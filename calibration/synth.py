@@ -219,7 +219,7 @@ def render_dataset(target: Target, camera: CameraIntrinsics, n_views: int, noise
     twin = TwinRenderer(build_scene(target, camera, T_base_camera, T_flange_target), camera)
     detector = Detector(target, camera.K, camera.D)
     corners = target.object_points(np.arange(target.max_corners))
-    phase = rng.uniform(0.0, 2 * np.pi)
+    phase = rng.uniform(0.0, 2 * np.pi) if plan == "grid" else 0.0  # "random" keeps the earlier draws
 
     def attempt(T_ct: np.ndarray, min_height_m: float | None) -> SynthView | None:
         if min_height_m is not None and transform_points(T_base_camera @ T_ct, corners)[:, 2].min() < min_height_m:
