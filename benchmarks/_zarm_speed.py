@@ -98,9 +98,9 @@ def main() -> None:
     parser.add_argument("--side", choices=["ours"], default="ours")
     parser.add_argument("--steps", type=int, default=5000)
     parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--ids", nargs="+", default=["ZArmReach-v0", "ZArmPush-v0", "ZArmPickAndPlace-v0"])
     args = parser.parse_args()
-    ids = ["ZArmReach-v0", "ZArmPush-v0", "ZArmPickAndPlace-v0"]
-    print("RESULT " + json.dumps({i: measure(i, args.steps, args.repeats) for i in ids}))
+    print("RESULT " + json.dumps({i: measure(i, args.steps, args.repeats) for i in args.ids}))
 
 
 if __name__ == "__main__":

@@ -46,6 +46,18 @@ def make(side: str, task: str):
 
 def run_side(script: str, python: str, side: str, *args: str) -> dict:
     """Run a benchmark script of this folder in one side's interpreter; return its `RESULT {json}` line."""
+    return start_side(script, python, side, *args)()
+
+
+def start_side(script: str, python: str, side: str, *args: str):
+    """Start a benchmark script in one side's interpreter; the returned call waits for its result."""
     command = [python, str(Path(__file__).resolve().parent / script), "--side", side, *args]
-    out = subprocess.run(command, check=True, capture_output=True, text=True).stdout
-    return json.loads(next(line for line in out.splitlines() if line.startswith("RESULT "))[len("RESULT ") :])
+    process = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+
+    def result() -> dict:
+        out, err = process.communicate()
+        if process.returncode:
+            raise subprocess.CalledProcessError(process.returncode, command, out, err)
+        return json.loads(next(line for line in out.splitlines() if line.startswith("RESULT "))[len("RESULT ") :])
+
+    return result

@@ -59,3 +59,27 @@ def test_qp_step_equals_mink_solve_ik(controller, speed_limit: str) -> None:
         assert ours is not None
         np.testing.assert_allclose(ours, expected, atol=1e-9, rtol=1e-7)
     assert active_collision_rows > 0, "no sample exercised the collision rows"
+
+
+def test_collision_rows_equal_minks(controller) -> None:
+    """The active-rows collision limit gives exactly mink's finite rows, in pair order."""
+    rng = np.random.default_rng(11)
+    limit = controller.collision_limit[0]
+    active = 0
+    for _ in range(80):
+        _random_state(controller, rng)
+        qpos = controller.configuration.q.copy()
+        qpos[:6] += rng.normal(0.0, 0.05, 6)
+        controller.configuration.update(qpos)
+        reference = mink.CollisionAvoidanceLimit.compute_qp_inequalities(
+            limit, controller.configuration, controller.control_dt
+        )
+        ours = limit.compute_qp_inequalities(controller.configuration, controller.control_dt)
+        finite = np.isfinite(reference.h)
+        if not finite.any():
+            assert ours.inactive
+            continue
+        active += 1
+        np.testing.assert_allclose(ours.G, reference.G[finite], atol=1e-12)
+        np.testing.assert_allclose(ours.h, reference.h[finite], atol=1e-12)
+    assert active > 10
