@@ -14,7 +14,7 @@ import mink
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
-import zarm_envs  # noqa: E402,F401
+import zarm_envs  # noqa: F401
 
 
 def iteration_cost(controller, seeds: list[tuple[np.ndarray, np.ndarray, np.ndarray]], calls: int = 20) -> dict:

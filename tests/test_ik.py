@@ -6,9 +6,8 @@ import mink
 import numpy as np
 import pytest
 
-from zarm_envs.robots.zarm_s622 import TCP_DOWN_QUAT, ZArmS622
-
 from tests.conftest import make
+from zarm_envs.robots.zarm_s622 import TCP_DOWN_QUAT, ZArmS622
 
 
 @pytest.fixture(scope="module")

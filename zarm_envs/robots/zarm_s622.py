@@ -15,7 +15,7 @@ from dm_control import mjcf
 from zarm_envs._paths import asset_path
 from zarm_envs.core import GripperSensors, Robot
 from zarm_envs.ik import CartesianController, IKResult, IKSettings
-from zarm_envs.scene import Table, TabletopScene
+from zarm_envs.scene import TabletopScene
 from zarm_envs.twin.pose import pose_to_movel
 
 ARM = "zarm_s622"
@@ -96,7 +96,7 @@ class ZArmS622(Robot):
         tcp_quat: tuple[float, float, float, float] = tuple(TCP_DOWN_QUAT),
         control_dt: float = 0.04,
         real_time: bool = False,
-        ik: IKSettings = IKSettings(),
+        ik: IKSettings = IKSettings(),  # noqa: B008  (frozen dataclass: a shared default is safe)
     ) -> None:
         self.start_tcp = np.asarray(start_tcp, dtype=np.float64)
         self.workspace_low = np.asarray(workspace_low, dtype=np.float64)
