@@ -3,10 +3,12 @@
 from __future__ import annotations
 
 import mink
+import mujoco
 import numpy as np
 import pytest
 
 from tests.conftest import make
+from zarm_envs.ik import CartesianController
 from zarm_envs.robots.zarm_s622 import TCP_DOWN_QUAT, ZArmS622
 
 
@@ -82,3 +84,12 @@ def test_collision_rows_equal_minks(controller) -> None:
         np.testing.assert_allclose(ours.G, reference.G[finite], atol=1e-12)
         np.testing.assert_allclose(ours.h, reference.h[finite], atol=1e-12)
     assert active > 10
+
+
+def test_controller_refuses_models_with_free_or_ball_joints() -> None:
+    model = mujoco.MjModel.from_xml_string(
+        '<mujoco><worldbody><body><freejoint/><geom size="0.1"/><site name="tcp"/></body>'
+        '<body pos="1 0 0"><joint name="hinge"/><geom size="0.1"/></body></worldbody></mujoco>'
+    )
+    with pytest.raises(ValueError, match="hinge and slide joints only"):
+        CartesianController(model, "tcp", ["hinge"], [1.0], 0.04, [0.0])

@@ -197,9 +197,9 @@ class CartesianController:
         self._q = model.qpos0.copy()
         self._posture_error = np.zeros(model.nv)
         self._no_rows = np.zeros((0, model.nv))
-        self._to_upper, self._from_lower = np.zeros(model.nv), np.zeros(model.nv)
-        vector_types = (mujoco.mjtJoint.mjJNT_HINGE, mujoco.mjtJoint.mjJNT_SLIDE)
-        self._vector_joints = model.nq == model.nv and all(t in vector_types for t in model.jnt_type)
+        vector_types = {int(mujoco.mjtJoint.mjJNT_HINGE), int(mujoco.mjtJoint.mjJNT_SLIDE)}
+        if not all(int(t) in vector_types for t in model.jnt_type):  # q (-) q' is then a plain difference
+            raise ValueError("CartesianController needs a model with hinge and slide joints only")
         limit = self.limits[0]
         self._gain_upper = limit.gain * limit.upper  # unlimited joints: gain x mjMAXVAL, clipped in _box
         self._gain_lower = limit.gain * limit.lower
@@ -313,19 +313,9 @@ class CartesianController:
         The configuration limit (gain x distance to each limit, as mink's ConfigurationLimit) intersected
         with the joint speeds over dt.
         """
-        limit = self.limits[0]
-        q = self.configuration.data.qpos
-        if self._vector_joints:  # hinge and slide joints only: q (-) q' is a plain difference
-            upper = np.minimum(self._gain_upper - limit.gain * q, _DAQP_INF)
-            lower = np.maximum(self._gain_lower - limit.gain * q, -_DAQP_INF)
-        else:
-            model = self.configuration.model
-            lower, upper = np.full(model.nv, -_DAQP_INF), np.full(model.nv, _DAQP_INF)
-            mujoco.mj_differentiatePos(model, self._to_upper, 1.0, q, limit.upper)
-            mujoco.mj_differentiatePos(model, self._from_lower, 1.0, limit.lower, q)
-            idx = limit.indices
-            upper[idx] = limit.gain * self._to_upper[idx]
-            lower[idx] = -limit.gain * self._from_lower[idx]
+        limit, q = self.limits[0], self.configuration.data.qpos
+        upper = np.minimum(self._gain_upper - limit.gain * q, _DAQP_INF)
+        lower = np.maximum(self._gain_lower - limit.gain * q, -_DAQP_INF)
         if speed_limit == "iteration":
             return np.maximum(lower, -self._speed_budget), np.minimum(upper, self._speed_budget)
         if speed_limit == "step":
