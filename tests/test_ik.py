@@ -93,3 +93,36 @@ def test_controller_refuses_models_with_free_or_ball_joints() -> None:
     )
     with pytest.raises(ValueError, match="hinge and slide joints only"):
         CartesianController(model, "tcp", ["hinge"], [1.0], 0.04, [0.0])
+
+
+def test_pairs_skipped_by_the_height_guard_are_beyond_the_detection_distance(controller) -> None:
+    """A solve skips a guarded geom's pairs only where that geom cannot be near the table."""
+    rng = np.random.default_rng(5)
+    limit = controller.collision_limit[0]
+    distmax = limit.collision_detection_distance
+    model, data = controller.model, controller.configuration.data
+    skipped_checked = 0
+    for _ in range(150):
+        tcp = rng.uniform((-0.42, -0.15, 0.02), (-0.17, 0.15, 0.12))
+        q = controller.solve(
+            np.radians([0.0, -90.0, 90.0, -90.0, -90.0, 0.0]), tcp, TCP_DOWN_QUAT,
+            max_iterations=200, speed_limit="none", tolerance=1e-6,
+        ).q
+        controller.tcp_position(q)
+        checked = {pair[:2] for lim in controller._collision_limits_at(tcp[2]) for pair in lim._pairs}
+        for g1, g2, *_ in limit._pairs:
+            if (g1, g2) not in checked:
+                skipped_checked += 1
+                assert mujoco.mj_geomDistance(model, data, g1, g2, distmax, None) >= distmax - 1e-12
+    assert skipped_checked > 100
+
+
+def test_height_guard_levels(controller) -> None:
+    everything = {pair[:2] for pair in controller.collision_limit[0]._pairs}
+    lowest = min(controller._guard_heights)
+    assert {pair[:2] for lim in controller._collision_limits_at(lowest - 1.0) for pair in lim._pairs} == everything
+    assert controller._collision_limits_at(max(controller._guard_heights) + 1e-9) == []
+    before = (controller.collision_free_above, list(controller._guard_heights))
+    with pytest.raises(ValueError, match="not guarded"):
+        controller.collision_free_above = {"no_such_geom": 0.1}
+    assert (controller.collision_free_above, controller._guard_heights) == before  # the refused value changed nothing

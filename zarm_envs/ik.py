@@ -13,7 +13,9 @@ are merged into one box that daqp takes as simple bounds, and only the collision
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+import bisect
+import copy
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import NamedTuple
 
@@ -92,6 +94,13 @@ class ActiveRowsCollisionAvoidanceLimit(mink.CollisionAvoidanceLimit):
         ]
 
     def compute_qp_inequalities(self, configuration: mink.Configuration, dt: float) -> mink.Constraint:
+        rows, bounds = self.active_rows(configuration, dt)
+        if not rows:
+            return mink.Constraint()
+        return mink.Constraint(G=np.vstack(rows), h=np.array(bounds))
+
+    def active_rows(self, configuration: mink.Configuration, dt: float) -> tuple[list[np.ndarray], list[float]]:
+        """The rows G_i and bounds h_i (G_i dq <= h_i) of the pairs within the detection distance."""
         model, data = self.model, configuration.data
         distmax, min_dist = self.collision_detection_distance, self.minimum_distance_from_collisions
         fromto, normal, jac1, jac2 = self._fromto, self._normal, self._jac1, self._jac2
@@ -112,9 +121,7 @@ class ActiveRowsCollisionAvoidanceLimit(mink.CollisionAvoidanceLimit):
             rows.append(row if dist < 0 else -row)  # mink: sign -1 when dist >= 0
             slack = self.gain * (dist - min_dist) / dt if dist > min_dist else 0.0
             bounds.append(slack + self.bound_relaxation)
-        if not rows:
-            return mink.Constraint()
-        return mink.Constraint(G=np.vstack(rows), h=np.array(bounds))
+        return rows, bounds
 
 
 class IKResult(NamedTuple):
@@ -140,9 +147,10 @@ class CartesianController:
         guarded_geoms: geoms kept away from `obstacle_geoms` (names).
         obstacle_geoms: names of the obstacle geoms.
         settings: tolerances and weights.
-        collision_free_above: TCP height [m] above which no guarded geom can come within the detection
-            distance of an obstacle; the collision limit is skipped while the TCP and its target are
-            higher (None: always evaluated).
+        collision_free_above: TCP height [m] above which a guarded geom cannot come within the
+            detection distance of an obstacle: one height for all guarded geoms, or one per guarded geom
+            name (a geom left out is always checked). A geom's pairs are skipped for a whole `solve`
+            while the TCP and its target are higher (None: every pair is always evaluated).
     """
 
     def __init__(
@@ -156,7 +164,7 @@ class CartesianController:
         guarded_geoms: Sequence[str] = (),
         obstacle_geoms: Sequence[str] = (),
         settings: IKSettings = IKSettings(),
-        collision_free_above: float | None = None,
+        collision_free_above: float | Mapping[str, float] | None = None,
     ) -> None:
         if len(max_joint_speeds) != len(arm_joints) or len(posture) != len(arm_joints):
             raise ValueError(
@@ -183,8 +191,8 @@ class CartesianController:
         self.limits: list[mink.Limit] = [
             mink.ConfigurationLimit(model, gain=0.95, min_distance_from_limits=settings.joint_margin)
         ]
-        self.collision_free_above = collision_free_above
         self.collision_limit: list[mink.Limit] = []
+        self._guarded_geoms = tuple(guarded_geoms)
         if guarded_geoms and obstacle_geoms:
             self.collision_limit.append(
                 ActiveRowsCollisionAvoidanceLimit(
@@ -194,9 +202,20 @@ class CartesianController:
                     collision_detection_distance=settings.collision_detection_distance,
                 )
             )
+        self.collision_free_above = collision_free_above
         self._q = model.qpos0.copy()
         self._posture_error = np.zeros(model.nv)
         self._no_rows = np.zeros((0, model.nv))
+        # The posture task's constant parts: its Hessian term cost^2 (plus the QP damping), its gradient
+        # cost^2 * gain * (q - q_posture) and its Levenberg-Marquardt term on |cost * gain * (q - q_posture)|^2.
+        posture_cost = np.broadcast_to(self.posture_task.cost, (model.nv,)).astype(np.float64)
+        self._hessian_diagonal = posture_cost**2 + settings.damping
+        self._posture_pull = posture_cost**2 * self.posture_task.gain
+        self._posture_lm = 0.0
+        if self.posture_task.lm_damping:
+            if not np.all(posture_cost == posture_cost[0]):
+                raise ValueError("a posture task with LM damping needs one cost for every joint")
+            self._posture_lm = self.posture_task.lm_damping * (posture_cost[0] * self.posture_task.gain) ** 2
         vector_types = {int(mujoco.mjtJoint.mjJNT_HINGE), int(mujoco.mjtJoint.mjJNT_SLIDE)}
         if not all(int(t) in vector_types for t in model.jnt_type):  # q (-) q' is then a plain difference
             raise ValueError("CartesianController needs a model with hinge and slide joints only")
@@ -205,6 +224,42 @@ class CartesianController:
         self._gain_lower = limit.gain * limit.lower
         self._speed_budget = np.full(model.nv, _DAQP_INF)  # joint speed x control_dt per dof
         self._speed_budget[self.iteration_velocity_limit.indices] = control_dt * self.iteration_velocity_limit.limit
+
+    @property
+    def collision_free_above(self) -> float | Mapping[str, float] | None:
+        """TCP height(s) [m] above which guarded geoms skip the collision limit (see the class)."""
+        return self._collision_free_above
+
+    @collision_free_above.setter
+    def collision_free_above(self, heights: float | Mapping[str, float] | None) -> None:
+        # The pairs a solve checks are those whose height is >= the lower of the TCP and target heights:
+        # one limit per distinct height, holding the pairs of that height and above.
+        levels: list[float] = []
+        limits: list[list[mink.Limit]] = []
+        if heights is not None and self.collision_limit:
+            if isinstance(heights, Mapping):
+                unknown = set(heights) - set(self._guarded_geoms)
+                if unknown:
+                    raise ValueError(f"collision_free_above names geoms that are not guarded: {sorted(unknown)}")
+                by_id = {self.model.geom(name).id: float(h) for name, h in heights.items()}
+            else:
+                by_id = {self.model.geom(name).id: float(heights) for name in self._guarded_geoms}
+            guarded_ids = {self.model.geom(name).id for name in self._guarded_geoms}
+            limit = self.collision_limit[0]
+            pair_heights = [max(by_id.get(g, np.inf) for g in pair[:2] if g in guarded_ids) for pair in limit._pairs]
+            for height in sorted(set(pair_heights)):
+                subset = copy.copy(limit)
+                subset._pairs = [pair for pair, h in zip(limit._pairs, pair_heights) if h >= height]
+                levels.append(height)
+                limits.append([subset])
+        self._collision_free_above, self._guard_heights, self._guard_limits = heights, levels, limits
+
+    def _collision_limits_at(self, low: float) -> list[mink.Limit]:
+        """The collision limits of a solve whose TCP and target are no lower than `low` [m]."""
+        if self._collision_free_above is None:
+            return self.collision_limit
+        level = bisect.bisect_left(self._guard_heights, low)
+        return self._guard_limits[level] if level < len(self._guard_heights) else []
 
     def tcp_position(self, q: np.ndarray) -> np.ndarray:
         """TCP position [m] at arm joint positions `q` (forward kinematics)."""
@@ -238,28 +293,27 @@ class CartesianController:
             raise ValueError(f"speed_limit must be 'iteration', 'step' or 'none', got {speed_limit!r}")
         self._q[self._qadr] = q_seed
         self.configuration.update(self._q)
-        self.frame_task.set_target(
-            mink.SE3.from_rotation_and_translation(mink.SO3(np.asarray(target_quat, float)), target_pos)
-        )
+        target_pos = np.asarray(target_pos, dtype=np.float64)
+        self.frame_task.set_target(mink.SE3(wxyz_xyz=np.concatenate([np.asarray(target_quat, float), target_pos])))
         data = self.configuration.data
-        error = float(np.linalg.norm(data.site_xpos[self._tcp] - target_pos))
+        tcp = data.site_xpos[self._tcp]
+        error = mujoco.mju_dist3(tcp, target_pos)
         iterations = 0
         cap = s.max_iterations if max_iterations is None else max_iterations
         tol = s.tolerance if tolerance is None else tolerance
-        low = min(float(data.site_xpos[self._tcp][2]), float(target_pos[2]))
-        guard = self.collision_free_above is None or low <= self.collision_free_above
-        general_limits = self.collision_limit if guard else []
+        general_limits = self._collision_limits_at(min(float(tcp[2]), float(target_pos[2])))
         q_seed = np.asarray(q_seed, dtype=np.float64)
         self.step_velocity_limit.used[:] = 0.0
         while error >= tol and iterations < cap:
             displacement = self.qp_displacement(speed_limit, general_limits)
             if displacement is None:  # infeasible limits (e.g. seeded in contact): keep the best so far
                 break
-            self.configuration.integrate_inplace(displacement, 1.0)
+            np.add(data.qpos, displacement, out=data.qpos)  # integration, for hinge and slide joints
+            self.configuration.update()
             if speed_limit == "step":
                 self.step_velocity_limit.used[:] = data.qpos[self._qadr] - q_seed
             iterations += 1
-            previous, error = error, float(np.linalg.norm(data.site_xpos[self._tcp] - target_pos))
+            previous, error = error, mujoco.mju_dist3(tcp, target_pos)
             if previous - error < 1e-5:  # no progress: a limit holds the TCP back
                 break
         q = self.configuration.q[self._qadr].copy()
@@ -278,30 +332,35 @@ class CartesianController:
         of `general_limits` (collision avoidance).
         """
         configuration, dt = self.configuration, self.control_dt
-        nv = configuration.model.nv
-        # Objective: the frame task's weighted residual and the posture task's (its Jacobian is I).
+        # Objective: the frame task's weighted residual and the posture task's. The posture residual is
+        # -cost * gain * (q - q_posture) (hinge and slide joints: q (-) q' is q - q') and its Jacobian is I.
         jac, err, mu = self.frame_task.compute_qp_residual(configuration)
-        posture = self.posture_task
-        qpos = configuration.data.qpos
-        mujoco.mj_differentiatePos(configuration.model, self._posture_error, 1.0, posture.target_q, qpos)
-        posture_err = posture.cost * (-posture.gain * self._posture_error)
-        mu += posture.lm_damping * float(posture_err @ posture_err)
+        posture_error = np.subtract(configuration.data.qpos, self.posture_task.target_q, out=self._posture_error)
+        if self._posture_lm:
+            mu += self._posture_lm * float(posture_error @ posture_error)
         hessian = jac.T @ jac
-        hessian.flat[:: nv + 1] += posture.cost**2 + self.settings.damping + mu
-        gradient = -(err @ jac) - posture.cost * posture_err
+        hessian.flat[:: len(hessian) + 1] += self._hessian_diagonal + mu
+        gradient = self._posture_pull * posture_error
+        gradient -= err @ jac
         # Bounds: the configuration limit, then the joint speeds over dt.
         lower, upper = self._box(speed_limit)
-        rows, bounds = [], []
+        rows: list[np.ndarray] = []
+        bounds: list[float] = []
         for limit in general_limits:
+            if isinstance(limit, ActiveRowsCollisionAvoidanceLimit):
+                limit_rows, limit_bounds = limit.active_rows(configuration, dt)
+                rows += limit_rows
+                bounds += limit_bounds
+                continue
             constraint = limit.compute_qp_inequalities(configuration, dt)
             if not constraint.inactive:
                 near = np.isfinite(constraint.h)  # mink leaves pairs beyond the detection distance at +inf
-                rows.append(constraint.G[near])
-                bounds.append(constraint.h[near])
+                rows += list(constraint.G[near])
+                bounds += constraint.h[near].tolist()
         if rows:
-            matrix = np.vstack(rows)
-            upper = np.concatenate([upper, *bounds])
-            lower = np.concatenate([lower, np.full(len(matrix), -_DAQP_INF)])
+            matrix = np.array(rows)
+            upper = np.append(upper, bounds)
+            lower = np.append(lower, np.full(len(rows), -_DAQP_INF))
         else:
             matrix = self._no_rows
         x, _, exitflag, _ = daqp.solve(hessian, gradient, matrix, upper, lower)
@@ -313,11 +372,12 @@ class CartesianController:
         The configuration limit (gain x distance to each limit, as mink's ConfigurationLimit) intersected
         with the joint speeds over dt.
         """
-        limit, q = self.limits[0], self.configuration.data.qpos
-        upper = np.minimum(self._gain_upper - limit.gain * q, _DAQP_INF)
-        lower = np.maximum(self._gain_lower - limit.gain * q, -_DAQP_INF)
-        if speed_limit == "iteration":
-            return np.maximum(lower, -self._speed_budget), np.minimum(upper, self._speed_budget)
+        gain_q = self.limits[0].gain * self.configuration.data.qpos
+        upper, lower = self._gain_upper - gain_q, self._gain_lower - gain_q
+        if speed_limit == "iteration":  # the speed budget is at most daqp's infinity
+            return np.maximum(lower, -self._speed_budget, out=lower), np.minimum(upper, self._speed_budget, out=upper)
+        np.minimum(upper, _DAQP_INF, out=upper)
+        np.maximum(lower, -_DAQP_INF, out=lower)
         if speed_limit == "step":
             used = np.zeros_like(self._speed_budget)
             used[self.step_velocity_limit.indices] = self.step_velocity_limit.used

@@ -132,11 +132,13 @@ class ZArmS622(Robot):
         self._velocity_ctrl = slice(self._arm_vel_act[0], self._arm_vel_act[0] + 6)
         self._q_start_of_step = np.zeros(6)
         self._last_joint_step = np.zeros(6)
+        self._fractions: dict[int, np.ndarray] = {}
         fingers = [f"{ARM}/{GRIPPER}/{side}_finger" for side in ("right", "left")]
         self._finger_qpos = np.array([model.jnt_qposadr[model.joint(f).id] for f in fingers])
         self._finger_act = np.array([model.actuator(f"{ARM}/{GRIPPER}/fingers").id])
         self._tcp_site = model.site(f"{ARM}/{GRIPPER}/tcp").id
         self.controller = self._build_controller(self.control_dt)
+        self._joint_step_budget = np.asarray(MAX_JOINT_SPEEDS) * self.control_dt
 
     def _build_controller(self, control_dt: float) -> CartesianController:
         """mink on a kinematic copy of the robot and the table (no objects), built from the same MJCF."""
@@ -159,19 +161,23 @@ class ZArmS622(Robot):
         controller.collision_free_above = self._collision_free_height(controller, guarded)
         return controller
 
-    def _collision_free_height(self, controller: CartesianController, guarded: list[str]) -> float:
-        """TCP height above which no guarded geom reaches the collision detection band over the table.
+    def _collision_free_height(self, controller: CartesianController, guarded: list[str]) -> dict[str, float]:
+        """For each guarded geom, the TCP height above which it cannot reach the detection band over the table.
 
-        With the fixed tool orientation the gripper hangs the same way everywhere: its geoms' bounding
-        spheres at the start pose give their lowest point relative to the TCP.
+        With the fixed tool orientation the gripper hangs the same way everywhere: each geom's bounding
+        sphere at the start pose gives its lowest point relative to the TCP (a 1 cm margin covers the
+        orientation error of the IK iterates).
         """
         q = self.start_joint_positions_with(controller)
         tcp_z = controller.tcp_position(q)[2]
         model, data = controller.model, controller.configuration.data
-        lowest = min(data.geom_xpos[model.geom(g).id][2] - model.geom_rbound[model.geom(g).id] for g in guarded)
-        reach_below_tcp = max(0.0, tcp_z - lowest)
         margin = self.ik_settings.collision_detection_distance + 0.01
-        return self._table.top_z + reach_below_tcp + margin
+        heights = {}
+        for name in guarded:
+            geom = model.geom(name).id
+            reach_below_tcp = tcp_z - (data.geom_xpos[geom][2] - model.geom_rbound[geom])
+            heights[name] = self._table.top_z + reach_below_tcp + margin
+        return heights
 
     # ------------------------------------------------------------------ episode
     def start_joint_positions(self) -> np.ndarray:
@@ -223,11 +229,12 @@ class ZArmS622(Robot):
         Each set-point carries the ramp's velocity as feed-forward, except the last, which holds the
         target at zero velocity so the arm settles on it.
         """
-        q0, q1 = self._q_start_of_step, data.ctrl[self._arm_act].copy()
-        periods = max(1, n_substeps // SERVO_PERIOD_SUBSTEPS)
-        ramp = q0 + np.outer(np.arange(1, periods + 1) / periods, q1 - q0)
-        data.ctrl[self._arm_vel_act] = (q1 - q0) / (n_substeps * model.opt.timestep)
         position, velocity = data.ctrl[self._position_ctrl], data.ctrl[self._velocity_ctrl]
+        q0, q1 = self._q_start_of_step, position.copy()
+        periods = max(1, n_substeps // SERVO_PERIOD_SUBSTEPS)
+        joint_step = q1 - q0
+        ramp = q0 + self._ramp_fractions(periods)[:, None] * joint_step
+        np.divide(joint_step, n_substeps * model.opt.timestep, out=velocity)
         for i in range(periods - 1):
             position[:] = ramp[i]
             mujoco.mj_step(model, data, nstep=SERVO_PERIOD_SUBSTEPS)
@@ -235,11 +242,18 @@ class ZArmS622(Robot):
         velocity[:] = 0.0
         mujoco.mj_step(model, data, nstep=n_substeps - SERVO_PERIOD_SUBSTEPS * (periods - 1))
         self._q_start_of_step = q1
-        self._last_joint_step = q1 - q0
+        self._last_joint_step = joint_step
+
+    def _ramp_fractions(self, periods: int) -> np.ndarray:
+        """The fraction of the step's joint motion reached at the end of each servo period."""
+        fractions = self._fractions.get(periods)
+        if fractions is None:
+            fractions = self._fractions[periods] = np.arange(1, periods + 1) / periods
+        return fractions
 
     def _speed_ratio(self) -> float:
         """Largest joint motion of the last step over what the joint's rated speed allows in one step."""
-        return float(np.max(np.abs(self._last_joint_step) / (np.asarray(MAX_JOINT_SPEEDS) * self.control_dt)))
+        return float(np.max(np.abs(self._last_joint_step) / self._joint_step_budget))
 
     def info(self, data: mujoco.MjData) -> dict[str, Any]:
         """Joint positions, the commanded TCP pose (m + wxyz, and MoveL mm + ZYX deg), the IK residual."""
