@@ -1,6 +1,7 @@
 """Speed of the Z-Arm envs (mink IK included) against the anchor FetchPush-v4, side by side.
 
     python benchmarks/zarm_speed.py [--steps 3000] [--repeats 3] [--rounds 3] [--concurrent]
+    python benchmarks/zarm_speed.py --interleaved [--chunk 500] [--cycles 20]
 
 The anchor runs in its own venv (benchmarks/.anchor-venv, built on first use). Each round runs the anchor
 FetchPush-v4 and then ours on the same machine (seeded random actions, resets included, median of the
@@ -10,17 +11,79 @@ repeats), and the ratio is taken within the round, so load that changes between 
 round's ratios, then the median round with the IK time per step, the IK iterations per step, the IK
 residual (median and p99) over the random rollout, and the time of one IK iteration on 200 of the
 rollout's states: `mink.solve_ik` against our assembly of the same QP.
+
+With --interleaved, two long-lived worker processes (the anchor's and ours) take turns, one chunk of
+steps at a time: anchor FetchPush-v4, then one Z-Arm env, then the anchor again before the next Z-Arm
+env, and so on for --cycles cycles. Each Z-Arm chunk is compared with the anchor chunk run just before
+it, a second or so earlier, so machine load that drifts over seconds cancels. Printed per env: the
+median, quartiles and minimum of these chunk-pair ratios, and the ratio of the total step rates.
 """
 
 from __future__ import annotations
 
 import argparse
 import statistics
+import subprocess
 import sys
+from pathlib import Path
+
+import numpy as np
 
 from anchor_env import anchor_python, run_side, start_side
 
 IDS = ["ZArmReach-v0", "ZArmPush-v0", "ZArmPickAndPlace-v0"]
+ANCHOR_ID = "FetchPush-v4"
+
+
+class ChunkWorker:
+    """A `_chunk_worker.py` process of one side: `time(env_id, steps)` runs a chunk and returns its seconds."""
+
+    def __init__(self, python: str, side: str) -> None:
+        script = Path(__file__).resolve().parent / "_chunk_worker.py"
+        self.process = subprocess.Popen([python, str(script), "--side", side], stdin=subprocess.PIPE,
+                                        stdout=subprocess.PIPE, text=True, bufsize=1)
+
+    def time(self, env_id: str, steps: int) -> float:
+        self.process.stdin.write(f"{env_id} {steps}\n")
+        self.process.stdin.flush()
+        line = self.process.stdout.readline()
+        if not line.startswith("TIME "):
+            raise RuntimeError(f"chunk worker failed on {env_id}: {line!r} (exit code {self.process.poll()})")
+        return float(line.split()[1])
+
+    def close(self) -> None:
+        self.process.stdin.close()
+        self.process.wait()
+
+
+def interleaved(chunk: int, cycles: int) -> None:
+    """Alternate anchor and Z-Arm chunks; print the chunk-pair ratios per env."""
+    anchor, ours = ChunkWorker(anchor_python(), "anchor"), ChunkWorker(sys.executable, "ours")
+    try:
+        anchor.time(ANCHOR_ID, 200)  # warm-up: make the envs, fill the caches
+        for env_id in IDS:
+            ours.time(env_id, 200)
+        pairs: dict[str, list[tuple[float, float]]] = {env_id: [] for env_id in IDS}
+        for cycle in range(cycles):
+            for env_id in IDS:
+                pairs[env_id].append((anchor.time(ANCHOR_ID, chunk), ours.time(env_id, chunk)))
+            print(f"cycle {cycle + 1}: " + ", ".join(
+                f"{i} {pairs[i][-1][0] / pairs[i][-1][1]:.2f}x" for i in IDS), flush=True)
+    finally:
+        anchor.close()
+        ours.close()
+    print(f"\n{cycles} cycles; each Z-Arm chunk of {chunk} random steps (resets included) against the anchor "
+          f"{ANCHOR_ID} chunk run just before it (mujoco 3.11, its own venv)\n")
+    print("| env | chunk-pair ratio: median (quartiles) | min | ratio of totals | steps/s ours (anchor) |")
+    print("|---|---|---|---|---|")
+    for env_id in IDS:
+        anchor_s = np.array([a for a, _ in pairs[env_id]])
+        ours_s = np.array([o for _, o in pairs[env_id]])
+        ratios = anchor_s / ours_s
+        q1, median, q3 = np.percentile(ratios, [25, 50, 75])
+        rate, anchor_rate = chunk * len(ours_s) / ours_s.sum(), chunk * len(anchor_s) / anchor_s.sum()
+        print(f"| {env_id} | **{median:.2f}x** ({q1:.2f}-{q3:.2f}) | {ratios.min():.2f}x "
+              f"| {anchor_s.sum() / ours_s.sum():.2f}x | {rate:.0f} ({anchor_rate:.0f}) |")
 
 
 def main() -> None:
@@ -29,7 +92,13 @@ def main() -> None:
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--rounds", type=int, default=3)
     parser.add_argument("--concurrent", action="store_true", help="anchor and ours at the same time, per env")
+    parser.add_argument("--interleaved", action="store_true", help="alternate anchor and ours chunk by chunk")
+    parser.add_argument("--chunk", type=int, default=500, help="steps per chunk (--interleaved)")
+    parser.add_argument("--cycles", type=int, default=20, help="anchor/ours chunk pairs per env (--interleaved)")
     args = parser.parse_args()
+    if args.interleaved:
+        interleaved(args.chunk, args.cycles)
+        return
     common = ("--steps", str(args.steps), "--repeats", str(args.repeats))
     anchor_args = ("_speed.py", anchor_python(), "anchor", *common, "--tasks", "push")
     rounds = []

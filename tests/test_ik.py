@@ -126,3 +126,14 @@ def test_height_guard_levels(controller) -> None:
     with pytest.raises(ValueError, match="not guarded"):
         controller.collision_free_above = {"no_such_geom": 0.1}
     assert (controller.collision_free_above, controller._guard_heights) == before  # the refused value changed nothing
+
+
+def test_frame_residual_is_minks_bit_for_bit(controller) -> None:
+    rng = np.random.default_rng(3)
+    for _ in range(50):
+        _random_state(controller, rng)
+        ours = controller.frame_residual()
+        reference = controller.frame_task.compute_qp_residual(controller.configuration)
+        np.testing.assert_array_equal(ours[0], reference[0])
+        np.testing.assert_array_equal(ours[1], reference[1])
+        assert ours[2] == reference[2]

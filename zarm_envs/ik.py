@@ -24,6 +24,11 @@ import mink
 import mujoco
 import numpy as np
 
+try:  # mink's compiled Lie-group operations, the ones its FrameTask calls
+    from mink.lie import _lie_ops_c as _mink_lie
+except ImportError:  # an older or pure-Python mink: use its public FrameTask methods
+    _mink_lie = None
+
 _DAQP_INF = 1e30
 """daqp's infinite bound."""
 
@@ -206,6 +211,8 @@ class CartesianController:
         self._q = model.qpos0.copy()
         self._posture_error = np.zeros(model.nv)
         self._no_rows = np.zeros((0, model.nv))
+        self._site_jac = np.zeros((6, model.nv))
+        self._frame_weights_are_one = bool(np.all(self.frame_task.cost == 1.0) and self.frame_task.gain == 1.0)
         # The posture task's constant parts: its Hessian term cost^2 (plus the QP damping), its gradient
         # cost^2 * gain * (q - q_posture) and its Levenberg-Marquardt term on |cost * gain * (q - q_posture)|^2.
         posture_cost = np.broadcast_to(self.posture_task.cost, (model.nv,)).astype(np.float64)
@@ -334,7 +341,7 @@ class CartesianController:
         configuration, dt = self.configuration, self.control_dt
         # Objective: the frame task's weighted residual and the posture task's. The posture residual is
         # -cost * gain * (q - q_posture) (hinge and slide joints: q (-) q' is q - q') and its Jacobian is I.
-        jac, err, mu = self.frame_task.compute_qp_residual(configuration)
+        jac, err, mu = self.frame_residual()
         posture_error = np.subtract(configuration.data.qpos, self.posture_task.target_q, out=self._posture_error)
         if self._posture_lm:
             mu += self._posture_lm * float(posture_error @ posture_error)
@@ -365,6 +372,30 @@ class CartesianController:
             matrix = self._no_rows
         x, _, exitflag, _ = daqp.solve(hessian, gradient, matrix, upper, lower)
         return np.asarray(x) if exitflag > 0 else None
+
+    def frame_residual(self) -> tuple[np.ndarray, np.ndarray, float]:
+        """The frame task's weighted Jacobian, weighted error and LM term at the current configuration.
+
+        Equal to `self.frame_task.compute_qp_residual(self.configuration)` (tested bit for bit): the same
+        operations on the TCP site, without mink's per-call frame lookups.
+        """
+        task = self.frame_task
+        if _mink_lie is None or task.transform_target_to_world is None:
+            return task.compute_qp_residual(self.configuration)
+        data = self.configuration.data
+        xmat = data.site_xmat[self._tcp]
+        mujoco.mj_jacSite(self.model, data, self._site_jac[:3], self._site_jac[3:], self._tcp)
+        body_jac = _mink_lie.se3_rotation_adjoint_from_xmat(xmat) @ self._site_jac  # the site's body Jacobian
+        frame = _mink_lie.xmat_xpos_to_wxyz_xyz(xmat, data.site_xpos[self._tcp])
+        target = task.transform_target_to_world.wxyz_xyz
+        error = _mink_lie.se3_rminus(target, frame)
+        jacobian = -_mink_lie.se3_jlog(_mink_lie.se3_inverse_multiply(target, frame)) @ body_jac
+        if self._frame_weights_are_one:  # cost 1 and gain 1: mink's weighting multiplies by 1.0 exactly
+            weighted_error, weighted_jacobian = -error, jacobian
+        else:
+            weighted_error = task.cost * (-task.gain * error)
+            weighted_jacobian = task.cost[:, None] * jacobian
+        return weighted_jacobian, weighted_error, task.lm_damping * float(weighted_error @ weighted_error)
 
     def _box(self, speed_limit: str) -> tuple[np.ndarray, np.ndarray]:
         """Lower and upper bounds on each joint's displacement this iteration [rad].

@@ -253,7 +253,7 @@ class ZArmS622(Robot):
 
     def _speed_ratio(self) -> float:
         """Largest joint motion of the last step over what the joint's rated speed allows in one step."""
-        return float(np.max(np.abs(self._last_joint_step) / self._joint_step_budget))
+        return float((np.abs(self._last_joint_step) / self._joint_step_budget).max())
 
     def info(self, data: mujoco.MjData) -> dict[str, Any]:
         """Joint positions, the commanded TCP pose (m + wxyz, and MoveL mm + ZYX deg), the IK residual."""
