@@ -13,6 +13,7 @@ crossing (unsmoothed seed mean) is reported too. A run that stopped before that 
     python benchmarks/trainer_curves.py --envs zarm_envs/FetchPush-v0 --algos ddpg td3 --seeds 0 1 --epochs 100
     python benchmarks/trainer_curves.py --envs zarm_envs/FetchPickAndPlace-v0 --algos td3 --seeds 0 1 --epochs 150
     python benchmarks/trainer_curves.py --summarize out/curves      # table + curves.png from the CSV only
+    python benchmarks/trainer_curves.py --summarize a.csv b/ --max-epoch 50 --plot ab.png   # merged runs
 """
 
 from __future__ import annotations
@@ -111,7 +112,8 @@ def print_table(lines: list[dict]) -> None:
 
 
 def read_rows(out: Path) -> list[dict]:
-    path = out / "curves.csv"
+    """The rows of OUT/curves.csv, or of OUT itself if it is a CSV file ([] if missing)."""
+    path = out if out.suffix == ".csv" else out / "curves.csv"
     if not path.exists():
         return []
     with open(path) as f:
@@ -128,12 +130,20 @@ def main() -> None:
     parser.add_argument("--test-episodes", type=int, default=20)
     parser.add_argument("--time-budget-s", type=float, default=float("inf"), help="stop starting epochs after this")
     parser.add_argument("--out", default="out/curves")
-    parser.add_argument("--summarize", metavar="OUT", default=None, help="only print the table for OUT/curves.csv")
+    parser.add_argument("--summarize", metavar="OUT", nargs="+", default=None,
+                        help="only print the table for OUT/curves.csv (and write OUT/curves.png); several OUTs "
+                             "(folders or CSV files) are merged, plotted only with --plot")
+    parser.add_argument("--max-epoch", type=int, default=None, help="with --summarize: ignore later epochs")
+    parser.add_argument("--plot", default=None, help="with --summarize: where to write the PNG")
     args = parser.parse_args()
     if args.summarize:
-        rows = read_rows(Path(args.summarize))
+        rows = [r for out in args.summarize for r in read_rows(Path(out))]
+        if args.max_epoch is not None:
+            rows = [r for r in rows if int(r["epoch"]) <= args.max_epoch]
         print_table(summarize(rows))
-        plot(rows, Path(args.summarize) / "curves.png")
+        only = Path(args.summarize[0])
+        if args.plot or (len(args.summarize) == 1 and only.suffix != ".csv"):
+            plot(rows, Path(args.plot) if args.plot else only / "curves.png")
         return
 
     from zarm_envs.trainer import TrainConfig
