@@ -22,7 +22,7 @@ import numpy as np
 
 os.environ.setdefault("MUJOCO_GL", "egl")
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
-import zarm_envs  # noqa: E402, F401
+import zarm_envs  # noqa: F401
 
 
 def main() -> None:

@@ -28,7 +28,6 @@ import sys
 from pathlib import Path
 
 import numpy as np
-
 from anchor_env import anchor_python, run_side, start_side
 
 IDS = ["ZArmReach-v0", "ZArmPush-v0", "ZArmPickAndPlace-v0"]

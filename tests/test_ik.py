@@ -137,3 +137,20 @@ def test_frame_residual_is_minks_bit_for_bit(controller) -> None:
         np.testing.assert_array_equal(ours[0], reference[0])
         np.testing.assert_array_equal(ours[1], reference[1])
         assert ours[2] == reference[2]
+
+
+def test_qp_step_with_posture_lm_damping_equals_mink(controller) -> None:
+    """The posture task's Levenberg-Marquardt term (0 by default) enters as in mink."""
+    rng = np.random.default_rng(9)
+    controller.posture_task.lm_damping = 1e4  # large enough that a missing term would show
+    try:
+        for _ in range(20):
+            _random_state(controller, rng)
+            expected = mink.solve_ik(
+                controller.configuration, controller.tasks, controller.control_dt, "daqp",
+                damping=controller.settings.damping, limits=controller.limits_for("iteration"),
+            ) * controller.control_dt
+            ours = controller.qp_displacement("iteration", controller.collision_limit)
+            np.testing.assert_allclose(ours, expected, atol=1e-9, rtol=1e-7)
+    finally:
+        controller.posture_task.lm_damping = 0.0

@@ -146,15 +146,11 @@ class CartesianController:
         self._site_jac = np.zeros((6, model.nv))
         self._frame_weights_are_one = bool(np.all(self.frame_task.cost == 1.0) and self.frame_task.gain == 1.0)
         # The posture task's constant parts: its Hessian term cost^2 (plus the QP damping), its gradient
-        # cost^2 * gain * (q - q_posture) and its Levenberg-Marquardt term on |cost * gain * (q - q_posture)|^2.
+        # cost^2 * gain * (q - q_posture), and the weight cost * gain of its residual.
         posture_cost = np.broadcast_to(self.posture_task.cost, (model.nv,)).astype(np.float64)
         self._hessian_diagonal = posture_cost**2 + settings.damping
         self._posture_pull = posture_cost**2 * self.posture_task.gain
-        self._posture_lm = 0.0
-        if self.posture_task.lm_damping:
-            if not np.all(posture_cost == posture_cost[0]):
-                raise ValueError("a posture task with LM damping needs one cost for every joint")
-            self._posture_lm = self.posture_task.lm_damping * (posture_cost[0] * self.posture_task.gain) ** 2
+        self._posture_weight = posture_cost * self.posture_task.gain
         vector_types = {int(mujoco.mjtJoint.mjJNT_HINGE), int(mujoco.mjtJoint.mjJNT_SLIDE)}
         if not all(int(t) in vector_types for t in model.jnt_type):  # q (-) q' is then a plain difference
             raise ValueError("CartesianController needs a model with hinge and slide joints only")
@@ -275,8 +271,9 @@ class CartesianController:
         # -cost * gain * (q - q_posture) (hinge and slide joints: q (-) q' is q - q') and its Jacobian is I.
         jac, err, mu = self.frame_residual()
         posture_error = np.subtract(configuration.data.qpos, self.posture_task.target_q, out=self._posture_error)
-        if self._posture_lm:
-            mu += self._posture_lm * float(posture_error @ posture_error)
+        if self.posture_task.lm_damping:  # mink's LM term on the weighted residual (0 by default)
+            weighted = self._posture_weight * posture_error
+            mu += self.posture_task.lm_damping * float(weighted @ weighted)
         hessian = jac.T @ jac
         hessian.flat[:: len(hessian) + 1] += self._hessian_diagonal + mu
         gradient = self._posture_pull * posture_error

@@ -132,7 +132,6 @@ class ZArmS622(Robot):
         self._velocity_ctrl = slice(self._arm_vel_act[0], self._arm_vel_act[0] + 6)
         self._q_start_of_step = np.zeros(6)
         self._last_joint_step = np.zeros(6)
-        self._fractions: dict[int, np.ndarray] = {}
         fingers = [f"{ARM}/{GRIPPER}/{side}_finger" for side in ("right", "left")]
         self._finger_qpos = np.array([model.jnt_qposadr[model.joint(f).id] for f in fingers])
         self._finger_act = np.array([model.actuator(f"{ARM}/{GRIPPER}/fingers").id])
@@ -233,7 +232,7 @@ class ZArmS622(Robot):
         q0, q1 = self._q_start_of_step, position.copy()
         periods = max(1, n_substeps // SERVO_PERIOD_SUBSTEPS)
         joint_step = q1 - q0
-        ramp = q0 + self._ramp_fractions(periods)[:, None] * joint_step
+        ramp = q0 + (np.arange(1, periods + 1) / periods)[:, None] * joint_step
         np.divide(joint_step, n_substeps * model.opt.timestep, out=velocity)
         for i in range(periods - 1):
             position[:] = ramp[i]
@@ -243,13 +242,6 @@ class ZArmS622(Robot):
         mujoco.mj_step(model, data, nstep=n_substeps - SERVO_PERIOD_SUBSTEPS * (periods - 1))
         self._q_start_of_step = q1
         self._last_joint_step = joint_step
-
-    def _ramp_fractions(self, periods: int) -> np.ndarray:
-        """The fraction of the step's joint motion reached at the end of each servo period."""
-        fractions = self._fractions.get(periods)
-        if fractions is None:
-            fractions = self._fractions[periods] = np.arange(1, periods + 1) / periods
-        return fractions
 
     def _speed_ratio(self) -> float:
         """Largest joint motion of the last step over what the joint's rated speed allows in one step."""
