@@ -1,0 +1,97 @@
+"""Where does prioritized replay put its sampling mass? A diagnostic read from training checkpoints.
+
+For each checkpoint (a zarm-train run folder or checkpoint.pt) it marks the stored transitions in which the
+object moved (achieved goal displaced by more than --move-mm between t and t+1; for Push and PickAndPlace the
+achieved goal is the object position) and reports:
+
+- their share of the buffer, and the share of the sampling probability that falls on them,
+- the same for whole episodes in which the object moved by more than --episode-cm,
+- the sampling mass on the newest 10 % of transitions (fresh data enters with the maximum priority),
+- the mean priority (|TD error| + eps) of moving and still transitions.
+
+Uniform HER puts exactly the buffer share on each group, so "focus" = mass share / buffer share is 1.0 for
+it; a prioritization that learns where the information is should put more than 1.0 on the transitions that
+move the object, since only they can teach the critic how to reach an object goal.
+
+    python benchmarks/priority_focus.py /tmp/curves_long/zarm_envs_FetchPush_v0_ddpg_pher-rank_s0 \\
+        /tmp/curves_long/zarm_envs_FetchPush_v0_ddpg_her_s0
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))  # this checkout's zarm_envs
+
+from zarm_envs.trainer import checkpoint  # noqa: E402
+
+
+def sampling_probability(payload: dict, n_transitions: int) -> tuple[np.ndarray, np.ndarray | None]:
+    """P(i) of every filled transition index 0..n-1 under the run's prioritizer, and the priorities (or None)."""
+    cfg, state = payload["config"], payload["prioritizer"]
+    if cfg["replay"] == "her":
+        return np.full(n_transitions, 1.0 / n_transitions), None
+    alpha = 0.6 if cfg["alpha"] < 0 else cfg["alpha"]
+    priority = np.zeros(n_transitions)
+    priority[state["indices"]] = state["values"]
+    if cfg["replay"] == "pher-prop":
+        mass = priority ** alpha
+    else:  # rank-based: P(rank r) proportional to r^-alpha, rank 1 = largest priority
+        order = np.argsort(-priority, kind="stable")
+        mass = np.empty(n_transitions)
+        mass[order] = np.arange(1, n_transitions + 1, dtype=np.float64) ** -alpha
+    return mass / mass.sum(), priority
+
+
+def focus_report(path: str, move_mm: float, episode_cm: float) -> dict:
+    """The figures of one checkpoint (see the module docstring)."""
+    payload = checkpoint.load(path)
+    replay = payload["replay"]
+    ag = np.asarray(replay["ag"], dtype=np.float64)  # (E, T + 1, goal_dim)
+    n_ep, horizon = ag.shape[0], ag.shape[1] - 1
+    n = n_ep * horizon
+    prob, priority = sampling_probability(payload, n)
+    step_move = np.linalg.norm(ag[:, 1:] - ag[:, :-1], axis=-1).reshape(-1)  # flat index e * T + t
+    moving = step_move > move_mm * 1e-3
+    episode_move = np.linalg.norm(ag[:, -1] - ag[:, 0], axis=-1)
+    moving_ep = np.repeat(episode_move > episode_cm * 1e-2, horizon)
+    # Newest 10 %: the ring writes slots in order, so next_slot is the oldest (slot 0 until it is full).
+    age = (np.arange(n_ep) - int(replay["next_slot"])) % n_ep
+    newest = np.repeat(age >= 0.9 * n_ep, horizon)
+    cfg, progress = payload["config"], payload["progress"]
+    row = {"run": f"{cfg['env']} {cfg['algo']} {cfg['replay']} s{cfg['seed']}", "epoch": progress["epoch"],
+           "transitions": n}
+    for name, mask in (("moving step", moving), ("moving episode", moving_ep), ("newest 10%", newest)):
+        share, mass = mask.mean(), prob[mask].sum()
+        row[name] = (share, mass, mass / share if share > 0 else float("nan"))
+    if priority is not None:
+        row["mean priority moving / still"] = (priority[moving].mean(), priority[~moving].mean())
+    return row
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("runs", nargs="+", help="run folders or checkpoint files")
+    parser.add_argument("--move-mm", type=float, default=1.0, help="object displacement per step that counts as moving")
+    parser.add_argument("--episode-cm", type=float, default=1.0, help="object displacement per episode that counts")
+    args = parser.parse_args()
+    print("| run | epoch | transitions | group | buffer share | sampling mass | focus |")
+    print("|---|---|---|---|---|---|---|")
+    for path in args.runs:
+        row = focus_report(path, args.move_mm, args.episode_cm)
+        for group in ("moving step", "moving episode", "newest 10%"):
+            share, mass, focus = row[group]
+            print(f"| {row['run']} | {row['epoch']} | {row['transitions']} | {group} | {share:.3f} | {mass:.3f} | "
+                  f"{focus:.2f}x |")
+        if "mean priority moving / still" in row:
+            moving, still = row["mean priority moving / still"]
+            print(f"| {row['run']} | {row['epoch']} | | mean priority moving / still | {moving:.3f} / {still:.3f} | "
+                  f"| {moving / still:.2f}x |")
+
+
+if __name__ == "__main__":
+    main()
