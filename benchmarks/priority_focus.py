@@ -27,7 +27,7 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))  # this checkout's zarm_envs
 
-from zarm_envs.trainer import checkpoint  # noqa: E402
+from zarm_envs.trainer import checkpoint
 
 
 def sampling_probability(payload: dict, n_transitions: int) -> tuple[np.ndarray, np.ndarray | None]:
