@@ -3,6 +3,10 @@
 Runs every (env, algo, replay, seed) job round-robin one epoch at a time (each job resumes from its own
 checkpoint), so a run cut short by --time-budget-s leaves every job at the same epoch (within one) and the
 comparison is matched at any stopping point. One process, one torch thread: it never uses more than one core.
+Each job is the run planned for --epochs (its IS exponent beta anneals from 0.4 to 1 over all of them, as in
+one uninterrupted `zarm-train --epochs N`); a call trains one epoch of it and returns (`stop_after_epochs`).
+Rerunning with a larger --epochs extends every job and re-plans beta over the new total. Versions before
+2026-12-13 planned each call for the current epoch only, so beta was about 1 from the third epoch on.
 
 Convergence criterion (declared before running): for each (env, algo, replay), take the mean test success
 over seeds per epoch (each epoch's test success is over --test-episodes deterministic episodes, 20 by
@@ -120,6 +124,38 @@ def read_rows(out: Path) -> list[dict]:
         return list(csv.DictReader(f))
 
 
+FIELDS = ["env", "algo", "replay", "seed", "epoch", "test_success", "train_success", "env_steps", "updates",
+          "wall_s", "epoch_s", "beta"]
+
+
+def job_folder(env: str, algo: str, replay: str, seed: int) -> str:
+    """The run folder name of one job inside --out."""
+    safe = "".join(c if c.isalnum() else "_" for c in env)
+    return f"{safe}_{algo}_{replay}_s{seed}"
+
+
+def job_rows(run_dir: Path) -> list[dict]:
+    """The epoch rows of one run (its progress.csv; [] before its first epoch)."""
+    path = run_dir / "progress.csv"
+    if not path.exists():
+        return []
+    with open(path) as f:
+        return list(csv.DictReader(f))
+
+
+def write_curves(out: Path, jobs: list[tuple]) -> None:
+    """Rebuild OUT/curves.csv from every job's own progress.csv (atomically): one row per job and epoch."""
+    tmp = out / "curves.csv.tmp"
+    with open(tmp, "w", newline="") as f:
+        writer = csv.DictWriter(f, fieldnames=FIELDS)
+        writer.writeheader()
+        for env, algo, replay, seed in jobs:
+            for row in job_rows(out / job_folder(env, algo, replay, seed)):
+                writer.writerow({"env": env, "algo": algo, "replay": replay, "seed": seed,
+                                 **{k: row.get(k, "") for k in FIELDS[4:]}})
+    os.replace(tmp, out / "curves.csv")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--envs", nargs="+", default=["zarm_envs/FetchPush-v0"])
@@ -153,39 +189,31 @@ def main() -> None:
     out.mkdir(parents=True, exist_ok=True)
     jobs = [(env, algo, replay, seed) for env in args.envs for algo in args.algos for seed in args.seeds
             for replay in args.replays]
-    csv_path = out / "curves.csv"
-    fields = ["env", "algo", "replay", "seed", "epoch", "test_success", "train_success", "env_steps", "updates",
-              "wall_s", "epoch_s"]
-    done = {(r["env"], r["algo"], r["replay"], int(r["seed"])): int(r["epoch"]) for r in read_rows(out)}
-    if not csv_path.exists():
-        with open(csv_path, "w", newline="") as f:
-            csv.DictWriter(f, fieldnames=fields).writeheader()
     start = time.perf_counter()
     for epoch in range(1, args.epochs + 1):
         for env, algo, replay, seed in jobs:
-            if done.get((env, algo, replay, seed), 0) >= epoch:
+            run_dir = out / job_folder(env, algo, replay, seed)
+            if len(job_rows(run_dir)) >= epoch:
                 continue
             if time.perf_counter() - start > args.time_budget_s:
                 print(f"time budget reached before epoch {epoch} of {env} {algo} {replay} seed {seed}", flush=True)
+                write_curves(out, jobs)
                 print_table(summarize(read_rows(out)))
                 plot(read_rows(out), out / "curves.png")
                 return
-            safe = "".join(c if c.isalnum() else "_" for c in env)
-            run_dir = out / f"{safe}_{algo}_{replay}_s{seed}"
+            # Every call trains the run planned for --epochs (so beta anneals over all of them, as in one
+            # uninterrupted zarm-train run) and returns after one epoch.
             if (run_dir / "checkpoint.pt").exists():
-                cfg, payload = config_for_resume(run_dir, {"epochs": epoch, "progress_bar": False})
+                cfg, payload = config_for_resume(run_dir, {"epochs": args.epochs, "progress_bar": False})
             else:
-                cfg = TrainConfig(env=env, algo=algo, replay=replay, seed=seed, epochs=epoch,
+                cfg = TrainConfig(env=env, algo=algo, replay=replay, seed=seed, epochs=args.epochs,
                                   n_test_episodes=args.test_episodes, run_dir=str(run_dir), progress_bar=False,
                                   tensorboard=False)
                 payload = None
-            row = train(cfg, resume_payload=payload).history[-1]
-            with open(csv_path, "a", newline="") as f:
-                csv.DictWriter(f, fieldnames=fields).writerow(
-                    {"env": env, "algo": algo, "replay": replay, "seed": seed,
-                     **{k: row[k] for k in fields[4:]}})
-            done[(env, algo, replay, seed)] = epoch
+            train(cfg, resume_payload=payload, stop_after_epochs=1)
+            write_curves(out, jobs)
             sys.stdout.flush()
+    write_curves(out, jobs)
     print_table(summarize(read_rows(out)))
     plot(read_rows(out), out / "curves.png")
 

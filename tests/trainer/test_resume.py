@@ -39,6 +39,21 @@ def test_stop_and_resume_equals_an_uninterrupted_run(tmp_path, replay):
         torch.testing.assert_close(tensor, final_b["agent"]["modules"]["actor"][key], rtol=0, atol=0)
 
 
+def test_one_epoch_per_call_equals_an_uninterrupted_run_beta_included(tmp_path):
+    """A driver that trains runs side by side one epoch at a time keeps the planned run's beta schedule."""
+    base = {"algo": "ddpg", "replay": "pher-rank", "epochs": 3, "cycles_per_epoch": 2, "updates_per_cycle": 5,
+            "n_test_episodes": 1}
+    straight = train(small_config(tmp_path / "a", **base))
+    sliced = train(small_config(tmp_path / "b", **base), stop_after_epochs=1)
+    assert sliced.interrupted and len(sliced.history) == 1
+    while sliced.interrupted:
+        cfg, payload = config_for_resume(sliced.run_dir)
+        sliced = train(cfg, resume_payload=payload, stop_after_epochs=1)
+    assert [row["beta"] for row in straight.history] == pytest.approx([0.6, 0.8, 1.0])
+    for a, b in zip(straight.history, sliced.history, strict=True):
+        assert {k: a[k] for k in KEYS} == {k: b[k] for k in KEYS}
+
+
 def test_resume_can_extend_epochs_but_not_change_the_algorithm(tmp_path):
     first = train(small_config(tmp_path, epochs=1, cycles_per_epoch=2, updates_per_cycle=5, n_test_episodes=1))
     cfg, payload = config_for_resume(first.run_dir, {"epochs": 2})

@@ -286,13 +286,16 @@ def config_for_resume(path: str | Path, overrides: dict[str, Any] | None = None)
 # --- the loop ---------------------------------------------------------------------------------------------
 
 def train(cfg: TrainConfig, resume_payload: dict[str, Any] | None = None,
-          stop_after_cycles: int | None = None) -> RunResult:
+          stop_after_cycles: int | None = None, stop_after_epochs: int | None = None) -> RunResult:
     """Train until ``cfg.epochs`` epochs are complete (or Ctrl-C), checkpointing every epoch.
 
     Args:
         cfg: The configuration (for a resumed run, the one from ``config_for_resume``).
         resume_payload: A checkpoint payload to continue from.
         stop_after_cycles: Stop (with a checkpoint, as Ctrl-C does) after this many cycles of this call.
+        stop_after_epochs: Return after this many completed epochs of this call (checkpointed as every epoch
+            is). The run keeps its planned ``cfg.epochs``, so the beta schedule is the one of an uninterrupted
+            run: this is how a driver trains several runs side by side one epoch at a time.
 
     Returns:
         The run folder, the epoch history and whether the run stopped early.
@@ -307,7 +310,7 @@ def train(cfg: TrainConfig, resume_payload: dict[str, Any] | None = None,
     p = run.progress
     stop = _StopFlag()
     bar = _progress_bar(cfg, p)
-    cycles_this_call = 0
+    cycles_this_call = epochs_this_call = 0
     wall_at_start, session_start = p.wall_s, time.perf_counter()
 
     def wall_clock() -> float:
@@ -342,6 +345,9 @@ def train(cfg: TrainConfig, resume_payload: dict[str, Any] | None = None,
                     break
                 if stop.requested and p.epoch < cfg.epochs:  # Ctrl-C during the evaluation: saved just above
                     _say(bar, f"stopped after epoch {p.epoch}; checkpoint saved to {ckpt_path}")
+                    return RunResult(run_dir, p.history, interrupted=True)
+                epochs_this_call += 1
+                if stop_after_epochs is not None and epochs_this_call >= stop_after_epochs and p.epoch < cfg.epochs:
                     return RunResult(run_dir, p.history, interrupted=True)
         return RunResult(run_dir, p.history, interrupted=False)
     finally:
