@@ -18,6 +18,7 @@ crossing (unsmoothed seed mean) is reported too. A run that stopped before that 
     python benchmarks/trainer_curves.py --envs zarm_envs/FetchPickAndPlace-v0 --algos td3 --seeds 0 1 --epochs 150
     python benchmarks/trainer_curves.py --summarize out/curves      # table + curves.png from the CSV only
     python benchmarks/trainer_curves.py --summarize a.csv b/ --max-epoch 50 --plot ab.png   # merged runs
+    python benchmarks/trainer_curves.py --summarize old.csv "beta annealed=new/" --only-replays pher-rank
 """
 
 from __future__ import annotations
@@ -124,6 +125,17 @@ def read_rows(out: Path) -> list[dict]:
         return list(csv.DictReader(f))
 
 
+def tagged_rows(spec: str) -> list[dict]:
+    """The rows of a --summarize input `OUT` or `TAG=OUT` (prioritized replays renamed `replay [TAG]`)."""
+    tag, _, out = spec.rpartition("=")
+    rows = read_rows(Path(out))
+    if tag:
+        for r in rows:
+            if r["replay"] != "her":
+                r["replay"] = f"{r['replay']} [{tag}]"
+    return rows
+
+
 FIELDS = ["env", "algo", "replay", "seed", "epoch", "test_success", "train_success", "env_steps", "updates",
           "wall_s", "epoch_s", "beta"]
 
@@ -168,16 +180,21 @@ def main() -> None:
     parser.add_argument("--out", default="out/curves")
     parser.add_argument("--summarize", metavar="OUT", nargs="+", default=None,
                         help="only print the table for OUT/curves.csv (and write OUT/curves.png); several OUTs "
-                             "(folders or CSV files) are merged, plotted only with --plot")
+                             "(folders or CSV files) are merged, plotted only with --plot. TAG=OUT shows the "
+                             "prioritized replays of OUT as 'pher-rank [TAG]' (her rows keep their name: beta and "
+                             "the priorities do not touch uniform HER)")
+    parser.add_argument("--only-replays", nargs="+", default=None, help="with --summarize: keep only these replays")
     parser.add_argument("--max-epoch", type=int, default=None, help="with --summarize: ignore later epochs")
     parser.add_argument("--plot", default=None, help="with --summarize: where to write the PNG")
     args = parser.parse_args()
     if args.summarize:
-        rows = [r for out in args.summarize for r in read_rows(Path(out))]
+        rows = [r for out in args.summarize for r in tagged_rows(out)]
+        if args.only_replays is not None:
+            rows = [r for r in rows if r["replay"].split(" [")[0] in args.only_replays]
         if args.max_epoch is not None:
             rows = [r for r in rows if int(r["epoch"]) <= args.max_epoch]
         print_table(summarize(rows))
-        only = Path(args.summarize[0])
+        only = Path(args.summarize[0].split("=")[-1])
         if args.plot or (len(args.summarize) == 1 and only.suffix != ".csv"):
             plot(rows, Path(args.plot) if args.plot else only / "curves.png")
         return

@@ -74,7 +74,8 @@ class TrainConfig:
     alpha: float = -1.0
     """Priority exponent; -1 = default (0.6 for both prioritizations, the seed paper's best value)."""
     beta0: float = 0.4
-    """Initial IS exponent, annealed linearly to 1 over the planned env steps."""
+    """Initial IS exponent, annealed linearly to 1 over the planned env steps (all `epochs`; a resume that
+    raises --epochs re-plans the rest of the schedule over the new total)."""
     priority_eps: float = 1e-6
     """Added to |TD error| to form a priority (no clipping)."""
     rank_sort_every: int = 40
