@@ -62,6 +62,22 @@ def test_resume_can_extend_epochs_but_not_change_the_algorithm(tmp_path):
         config_for_resume(first.run_dir, {"algo": "sac"})
 
 
+def test_a_copied_run_folder_resumes_into_the_copy(tmp_path):
+    import shutil
+
+    first = train(small_config(tmp_path / "original", epochs=1, cycles_per_epoch=2, updates_per_cycle=5,
+                               n_test_episodes=1))
+    copy = tmp_path / "copy"
+    shutil.copytree(first.run_dir, copy)
+    cfg, payload = config_for_resume(copy, {"epochs": 2})
+    assert cfg.run_dir == str(copy)
+    train(cfg, resume_payload=payload)
+    assert checkpoint.load(copy)["progress"]["epoch"] == 2
+    assert checkpoint.load(first.run_dir)["progress"]["epoch"] == 1  # the original is untouched
+    elsewhere = tmp_path / "elsewhere"
+    assert config_for_resume(copy, {"run_dir": str(elsewhere)})[0].run_dir == str(elsewhere)
+
+
 def test_missing_checkpoint_is_a_clear_error(tmp_path):
     with pytest.raises(CheckpointError, match="no checkpoint at"):
         checkpoint.load(tmp_path / "nowhere")

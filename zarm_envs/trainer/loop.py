@@ -270,16 +270,19 @@ RESUME_OVERRIDABLE = ("epochs", "device", "torch_threads", "progress_bar", "tens
 
 
 def config_for_resume(path: str | Path, overrides: dict[str, Any] | None = None) -> tuple[TrainConfig, dict[str, Any]]:
-    """The stored config of a checkpoint with the allowed overrides applied, and the payload."""
+    """The stored config of a checkpoint with the allowed overrides applied, and the payload.
+
+    The resumed run writes into the folder that holds the checkpoint (not the folder stored in it, which is
+    stale once a run folder is moved or copied), unless ``run_dir`` is given as an override.
+    """
     payload = checkpoint.load(path)
     values = dict(payload["config"])
+    values["run_dir"] = str(checkpoint.resolve(path).parent)
     for key, value in (overrides or {}).items():
         if key not in RESUME_OVERRIDABLE and value != values.get(key):
             raise ConfigError(f"--{key.replace('_', '-')} cannot change on resume (stored {values.get(key)!r}, "
                               f"given {value!r}); only {', '.join(RESUME_OVERRIDABLE)} can")
         values[key] = value
-    if not values.get("run_dir"):
-        values["run_dir"] = str(checkpoint.resolve(path).parent)
     return config_from_dict(values), payload
 
 
