@@ -168,6 +168,21 @@ def write_curves(out: Path, jobs: list[tuple]) -> None:
     os.replace(tmp, out / "curves.csv")
 
 
+def claim_folder(out: Path) -> None:
+    """Refuse a --out that another live driver is writing (curves.csv is rebuilt from this driver's jobs)."""
+    lock = out / "driver.pid"
+    if lock.exists():
+        try:
+            other = int(lock.read_text().strip())
+            os.kill(other, 0)
+        except (ValueError, ProcessLookupError, PermissionError):
+            pass  # stale lock
+        else:
+            if other != os.getpid():
+                sys.exit(f"{out} is in use by driver process {other}; give each driver its own --out")
+    lock.write_text(str(os.getpid()))
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--envs", nargs="+", default=["zarm_envs/FetchPush-v0"])
@@ -204,6 +219,7 @@ def main() -> None:
 
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
+    claim_folder(out)
     jobs = [(env, algo, replay, seed) for env in args.envs for algo in args.algos for seed in args.seeds
             for replay in args.replays]
     start = time.perf_counter()
