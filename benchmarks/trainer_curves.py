@@ -86,11 +86,13 @@ def plot(rows: list[dict], path: Path) -> None:
     if not curves:
         return
     fig, axes = plt.subplots(1, len(curves), figsize=(5.5 * len(curves), 3.6), dpi=110, squeeze=False)
+    replays = sorted({replay for by_replay in curves.values() for replay in by_replay})
+    color = {replay: f"C{i}" for i, replay in enumerate(replays)}  # one colour per replay in every panel
     for ax, ((env, algo), by_replay) in zip(axes[0], sorted(curves.items())):
         for replay, by_seed in sorted(by_replay.items()):
             n = min(len(v) for v in by_seed.values())
             mean = [sum(by_seed[s][e] for s in by_seed) / len(by_seed) for e in range(1, n + 1)]
-            line, = ax.plot(range(1, n + 1), mean, label=f"{replay} ({len(by_seed)} seeds)")
+            line, = ax.plot(range(1, n + 1), mean, color=color[replay], label=f"{replay} ({len(by_seed)} seeds)")
             for seed_curve in by_seed.values():
                 ax.plot(sorted(seed_curve), [seed_curve[e] for e in sorted(seed_curve)], color=line.get_color(),
                         alpha=0.25, lw=0.8)
