@@ -13,8 +13,13 @@ Uniform HER puts exactly the buffer share on each group, so "focus" = mass share
 it; a prioritization that learns where the information is should put more than 1.0 on the transitions that
 move the object, since only they can teach the critic how to reach an object goal.
 
-    python benchmarks/priority_focus.py /tmp/curves_long/zarm_envs_FetchPush_v0_ddpg_pher-rank_s0 \\
-        /tmp/curves_long/zarm_envs_FetchPush_v0_ddpg_her_s0
+With --test-episodes N it also runs the checkpoint's policy for N deterministic test episodes (test-stream
+reset seeds from index 10,000 on, which no training-time evaluation uses) and reports the share in which the
+object moved by more than --episode-cm, the success rate, and the share of goals already met at reset
+(distance < 5 cm), which tells a policy that pushes from one that only inherits easy resets.
+
+    python benchmarks/priority_focus.py /tmp/curves_fixbeta/push_ddpg/zarm_envs_FetchPush_v0_ddpg_pher-rank_s0 \\
+        /tmp/curves_s1/push/zarm_envs_FetchPush_v0_ddpg_her_s1 --test-episodes 50
 """
 
 from __future__ import annotations
@@ -73,11 +78,37 @@ def focus_report(path: str, move_mm: float, episode_cm: float) -> dict:
     return row
 
 
+def test_behaviour(path: str, n_episodes: int, episode_cm: float) -> dict:
+    """Object-moved share, success and met-at-reset share over ``n_episodes`` deterministic test episodes."""
+    import os
+
+    os.environ.setdefault("MUJOCO_GL", "egl")
+    import torch
+
+    from zarm_envs.trainer.config import config_from_dict
+    from zarm_envs.trainer.envs import seed_for
+    from zarm_envs.trainer.loop import TEST_STREAM, build_run, restore, rollout
+
+    torch.set_num_threads(1)
+    payload = checkpoint.load(path)
+    cfg = config_from_dict({**payload["config"], "tensorboard": False, "progress_bar": False})
+    run = build_run(cfg)
+    restore(run, payload)
+    moved, success, met = [], [], []
+    for i in range(n_episodes):
+        episode, ok = rollout(run, run.test_env, seed_for(cfg.seed, TEST_STREAM, 10_000 + i), explore=False)
+        moved.append(np.linalg.norm(episode["ag"][-1] - episode["ag"][0]) > episode_cm * 1e-2)
+        met.append(np.linalg.norm(episode["ag"][0] - episode["g"][0]) < 0.05)
+        success.append(ok)
+    return {"moved": float(np.mean(moved)), "success": float(np.mean(success)), "met": float(np.mean(met))}
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("runs", nargs="+", help="run folders or checkpoint files")
     parser.add_argument("--move-mm", type=float, default=1.0, help="object displacement per step that counts as moving")
     parser.add_argument("--episode-cm", type=float, default=1.0, help="object displacement per episode that counts")
+    parser.add_argument("--test-episodes", type=int, default=0, help="also run this many test episodes per run")
     args = parser.parse_args()
     print("| run | epoch | transitions | group | buffer share | sampling mass | focus |")
     print("|---|---|---|---|---|---|---|")
@@ -91,6 +122,16 @@ def main() -> None:
             moving, still = row["mean priority moving / still"]
             print(f"| {row['run']} | {row['epoch']} | | mean priority moving / still | {moving:.3f} / {still:.3f} | "
                   f"| {moving / still:.2f}x |")
+    if args.test_episodes:
+        print(f"\n{args.test_episodes} deterministic test episodes per run (reset seeds from test index 10,000):\n")
+        print(f"| run | epoch | object moved > {args.episode_cm:g} cm | success | goal met at reset |")
+        print("|---|---|---|---|---|")
+        for path in args.runs:
+            payload = checkpoint.load(path)
+            cfg = payload["config"]
+            b = test_behaviour(path, args.test_episodes, args.episode_cm)
+            print(f"| {cfg['env']} {cfg['algo']} {cfg['replay']} s{cfg['seed']} | {payload['progress']['epoch']} | "
+                  f"{b['moved']:.2f} | {b['success']:.2f} | {b['met']:.2f} |")
 
 
 if __name__ == "__main__":
