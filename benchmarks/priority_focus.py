@@ -52,9 +52,8 @@ def sampling_probability(payload: dict, n_transitions: int) -> tuple[np.ndarray,
     return mass / mass.sum(), priority
 
 
-def focus_report(path: str, move_mm: float, episode_cm: float) -> dict:
-    """The figures of one checkpoint (see the module docstring)."""
-    payload = checkpoint.load(path)
+def focus_report(payload: dict, move_mm: float, episode_cm: float) -> dict:
+    """The figures of one loaded checkpoint (see the module docstring)."""
     replay = payload["replay"]
     ag = np.asarray(replay["ag"], dtype=np.float64)  # (E, T + 1, goal_dim)
     n_ep, horizon = ag.shape[0], ag.shape[1] - 1
@@ -78,7 +77,7 @@ def focus_report(path: str, move_mm: float, episode_cm: float) -> dict:
     return row
 
 
-def test_behaviour(path: str, n_episodes: int, episode_cm: float) -> dict:
+def test_behaviour(payload: dict, n_episodes: int, episode_cm: float) -> dict:
     """Object-moved share, success and met-at-reset share over ``n_episodes`` deterministic test episodes."""
     import os
 
@@ -90,7 +89,6 @@ def test_behaviour(path: str, n_episodes: int, episode_cm: float) -> dict:
     from zarm_envs.trainer.loop import TEST_STREAM, build_run, restore, rollout
 
     torch.set_num_threads(1)
-    payload = checkpoint.load(path)
     cfg = config_from_dict({**payload["config"], "tensorboard": False, "progress_bar": False})
     run = build_run(cfg)
     restore(run, payload)
@@ -112,8 +110,9 @@ def main() -> None:
     args = parser.parse_args()
     print("| run | epoch | transitions | group | buffer share | sampling mass | focus |")
     print("|---|---|---|---|---|---|---|")
-    for path in args.runs:
-        row = focus_report(path, args.move_mm, args.episode_cm)
+    payloads = [checkpoint.load(path) for path in args.runs]
+    for payload in payloads:
+        row = focus_report(payload, args.move_mm, args.episode_cm)
         for group in ("moving step", "moving episode", "newest 10%"):
             share, mass, focus = row[group]
             print(f"| {row['run']} | {row['epoch']} | {row['transitions']} | {group} | {share:.3f} | {mass:.3f} | "
@@ -126,10 +125,9 @@ def main() -> None:
         print(f"\n{args.test_episodes} deterministic test episodes per run (reset seeds from test index 10,000):\n")
         print(f"| run | epoch | object moved > {args.episode_cm:g} cm | success | goal met at reset |")
         print("|---|---|---|---|---|")
-        for path in args.runs:
-            payload = checkpoint.load(path)
+        for payload in payloads:
             cfg = payload["config"]
-            b = test_behaviour(path, args.test_episodes, args.episode_cm)
+            b = test_behaviour(payload, args.test_episodes, args.episode_cm)
             print(f"| {cfg['env']} {cfg['algo']} {cfg['replay']} s{cfg['seed']} | {payload['progress']['epoch']} | "
                   f"{b['moved']:.2f} | {b['success']:.2f} | {b['met']:.2f} |")
 
