@@ -9,6 +9,9 @@ Both sides: the same env, 3 x 256 MLPs, batch 256, one gradient step per env ste
 
     python benchmarks/trainer_speed.py --sb3-python /tmp/sb3-venv/bin/python --env zarm_envs/FetchPush-v0
     python benchmarks/trainer_speed.py --skip-sb3        # only our seconds per default epoch
+    python benchmarks/trainer_speed.py --precisions fp32 bf16   # ours in both precisions, then SB3 (fp32)
+
+SB3 always runs in fp32; our bf16 rows use `--precision bf16` (bfloat16 hidden-layer products under autocast).
 
 Also reported: our default epoch (50 episodes, 2,000 updates, 10 test episodes) per algorithm.
 """
@@ -57,13 +60,13 @@ print(json.dumps({"wall_s": wall, "env_steps": steps, "updates": steps - 50}))
 """
 
 
-def ours(algo: str, env_id: str, updates_per_cycle: int, n_test: int, run_dir: str) -> dict:
+def ours(algo: str, env_id: str, updates_per_cycle: int, n_test: int, run_dir: str, precision: str = "fp32") -> dict:
     from zarm_envs.trainer import TrainConfig
     from zarm_envs.trainer.loop import train
 
     cfg = TrainConfig(env=env_id, algo=algo, replay="her", seed=0, epochs=1, updates_per_cycle=updates_per_cycle,
                       n_test_episodes=n_test, run_dir=run_dir, tensorboard=False, progress_bar=False,
-                      torch_threads=1)
+                      torch_threads=1, precision=precision)
     t0 = time.perf_counter()
     with contextlib.redirect_stdout(io.StringIO()):
         row = train(cfg).history[-1]
@@ -85,6 +88,8 @@ def main() -> None:
     parser.add_argument("--sb3-python", default="/tmp/sb3-venv/bin/python")
     parser.add_argument("--skip-sb3", action="store_true")
     parser.add_argument("--default-epochs", action="store_true", help="also time our default epoch (40 updates/cycle)")
+    parser.add_argument("--precisions", nargs="+", default=["fp32"], choices=["fp32", "bf16"],
+                        help="our update precisions to time (each against the same SB3 run)")
     args = parser.parse_args()
     import torch
 
@@ -94,17 +99,21 @@ def main() -> None:
     print("|---|---|---|---|---|---|")
     with tempfile.TemporaryDirectory() as tmp:
         for algo in args.algos:
-            mine = ours(algo, args.env, 50, 0, f"{tmp}/{algo}-matched")
-            line = f"| {algo} | zarm-train (her, 50 updates per 50-step episode) | {mine['updates']} | " \
-                   f"{mine['epoch_s']:.1f} | {mine['env_steps'] / mine['epoch_s']:.1f} |"
+            lines, rates = [], []
+            for precision in args.precisions:
+                mine = ours(algo, args.env, 50, 0, f"{tmp}/{algo}-{precision}-matched", precision)
+                rates.append(mine["env_steps"] / mine["epoch_s"])
+                lines.append(f"| {algo} | zarm-train (her, 50 updates per 50-step episode, {precision}) | "
+                             f"{mine['updates']} | {mine['epoch_s']:.1f} | {rates[-1]:.1f} |")
             if args.skip_sb3:
-                print(line + " - |")
+                print("\n".join(line + " - |" for line in lines))
             else:
                 theirs = sb3(args.sb3_python, algo, args.env, 2500)
-                ratio = (mine["env_steps"] / mine["epoch_s"]) / (theirs["env_steps"] / theirs["wall_s"])
-                print(line + f" {ratio:.2f}x |")
+                theirs_rate = theirs["env_steps"] / theirs["wall_s"]
+                for line, rate in zip(lines, rates):
+                    print(line + f" {rate / theirs_rate:.2f}x |")
                 print(f"| {algo} | SB3 {algo.upper()} + HerReplayBuffer (train_freq 1, gradient_steps 1) | "
-                      f"{theirs['updates']} | {theirs['wall_s']:.1f} | {theirs['env_steps'] / theirs['wall_s']:.1f} | 1.00x |")
+                      f"{theirs['updates']} | {theirs['wall_s']:.1f} | {theirs_rate:.1f} | 1.00x |")
             sys.stdout.flush()
         if args.default_epochs:
             print("\n| algo | our default epoch (2,500 steps, 2,000 updates, 10 test episodes) [s] | rollout [s] | updates [s] |")

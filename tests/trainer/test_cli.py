@@ -73,6 +73,7 @@ def test_ctrl_c_saves_a_checkpoint_and_exits_130(tmp_path):
     (["--algo", "ppo"], "unknown algo 'ppo'; choose one of ddpg, td3, sac"),
     (["--replay", "per"], "unknown replay 'per'; choose one of her, pher-rank, pher-prop"),
     (["--env", "NoSuchEnv-v9"], "unknown env id 'NoSuchEnv-v9'"),
+    (["--precision", "fp16"], "unknown precision 'fp16'; choose one of fp32, bf16"),
     (["--env", "no_such_module:Foo-v0"], "cannot import module 'no_such_module'"),
     (["--resume", "/nonexistent/run"], "no checkpoint at"),
 ])

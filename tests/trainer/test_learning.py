@@ -25,3 +25,12 @@ def test_proportional_pher_runs_and_learns(tmp_path):
     cfg = small_config(tmp_path, algo="ddpg", replay="pher-prop", epochs=6, stop_success=0.9, stop_patience=2)
     successes = [row["test_success"] for row in train(cfg).history]
     assert successes[-1] >= 0.9, successes
+
+
+@pytest.mark.parametrize("algo", ["td3", "sac"])
+def test_bf16_updates_learn_reach(tmp_path, algo):
+    """precision="bf16" (bfloat16 hidden-layer products) learns within the same budget as fp32."""
+    cfg = small_config(tmp_path, algo=algo, replay="pher-rank", precision="bf16", epochs=6, stop_success=0.9,
+                       stop_patience=2)
+    successes = [row["test_success"] for row in train(cfg).history]
+    assert successes[-1] >= 0.9, successes

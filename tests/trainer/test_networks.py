@@ -1,4 +1,4 @@
-"""Networks: the in-place ReLUs give exactly the values and gradients of ordinary ones."""
+"""Networks: in-place ReLUs change nothing; under bf16 autocast the output layer still runs in fp32."""
 
 import torch
 from torch import nn
@@ -22,3 +22,19 @@ def test_in_place_relu_mlp_matches_out_of_place_bit_for_bit():
     out_plain.square().mean().backward()
     for a, b in zip(fast.parameters(), plain.parameters()):
         torch.testing.assert_close(a.grad, b.grad, rtol=0, atol=0)
+
+
+def test_bf16_autocast_keeps_the_output_layer_and_gradients_in_fp32():
+    torch.manual_seed(0)
+    net = mlp(32, 1, (256, 256, 256))
+    x = torch.randn(256, 32)
+    reference = net(x)
+    with torch.autocast("cpu", dtype=torch.bfloat16):
+        hidden = nn.Sequential(*list(net)[:-1])(x)
+        out = net(x)
+    assert hidden.dtype == torch.bfloat16
+    assert out.dtype == torch.float32
+    # bfloat16 keeps 8 bits of mantissa: hidden-layer rounding moves the output by well under 1 % of its scale.
+    assert (out - reference).abs().max() < 0.01 * reference.abs().max()
+    out.square().mean().backward()
+    assert all(p.grad is not None and p.grad.dtype == torch.float32 for p in net.parameters())

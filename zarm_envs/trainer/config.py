@@ -15,6 +15,7 @@ from zarm_envs.trainer.errors import ConfigError
 ALGOS = ("ddpg", "td3", "sac")
 REPLAYS = ("her", "pher-rank", "pher-prop")
 GOAL_STRATEGIES = ("future", "final", "episode")
+PRECISIONS = ("fp32", "bf16")
 
 
 @dataclass
@@ -94,6 +95,10 @@ class TrainConfig:
     """torch device: cpu, cuda or cuda:N."""
     torch_threads: int = 1
     """torch intra-op threads (1 suits a shared 2-core machine)."""
+    precision: str = "fp32"
+    """Matrix products of the gradient updates: fp32, or bf16 (hidden layers under torch.autocast in bfloat16;
+    output layers, losses, weights and Adam stay fp32). bf16 is faster only where the CPU has AVX512-BF16 or
+    AMX (or on a GPU) and changes the numbers a little; acting and evaluation are always fp32."""
     run_dir: str = ""
     """Output folder (checkpoint.pt, progress.csv, curve.png, tb/); empty = runs/<env>_<algo>_<replay>_s<seed>."""
     tensorboard: bool = True
@@ -144,6 +149,8 @@ class TrainConfig:
             raise ConfigError(f"hidden must be a non-empty list of positive widths, got {self.hidden}")
         if not (self.device == "cpu" or self.device.startswith("cuda")):
             raise ConfigError(f"unknown device {self.device!r}; use cpu, cuda or cuda:N")
+        if self.precision not in PRECISIONS:
+            raise ConfigError(f"unknown precision {self.precision!r}; choose one of {', '.join(PRECISIONS)}")
         return self
 
 

@@ -158,15 +158,22 @@ def train_step(run: Run) -> dict[str, float]:
     cfg, agent = run.cfg, run.agent
     indices, weights = run.prioritizer.sample(cfg.batch_size, run.rng)
     batch = run.sampler.batch(indices, run.rng)
-    td_abs, metrics = agent.update(
-        x=agent.tensor(run.inputs(batch.obs, batch.goal)),
-        action=agent.tensor(batch.action),
-        reward=agent.tensor(batch.reward),
-        next_x=agent.tensor(run.inputs(batch.next_obs, batch.goal)),
-        weight=agent.tensor(weights),
-    )
+    with update_precision(cfg):
+        td_abs, metrics = agent.update(
+            x=agent.tensor(run.inputs(batch.obs, batch.goal)),
+            action=agent.tensor(batch.action),
+            reward=agent.tensor(batch.reward),
+            next_x=agent.tensor(run.inputs(batch.next_obs, batch.goal)),
+            weight=agent.tensor(weights),
+        )
     run.prioritizer.update(batch.indices, td_abs)
     return metrics
+
+
+def update_precision(cfg: TrainConfig):
+    """The autocast context of a gradient update: bfloat16 hidden-layer products for precision "bf16"."""
+    device_type = torch.device(cfg.device).type
+    return torch.autocast(device_type, dtype=torch.bfloat16, enabled=cfg.precision == "bf16")
 
 
 def beta_at(cfg: TrainConfig, env_steps: int, horizon: int) -> float:
@@ -266,7 +273,7 @@ def restore(run: Run, payload: dict[str, Any]) -> None:
     random.setstate(payload["python_rng"])
 
 
-RESUME_OVERRIDABLE = ("epochs", "device", "torch_threads", "progress_bar", "tensorboard", "run_dir")
+RESUME_OVERRIDABLE = ("epochs", "device", "torch_threads", "precision", "progress_bar", "tensorboard", "run_dir")
 
 
 def config_for_resume(path: str | Path, overrides: dict[str, Any] | None = None) -> tuple[TrainConfig, dict[str, Any]]:

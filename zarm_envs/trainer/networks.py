@@ -8,7 +8,25 @@ import torch
 from torch import nn
 
 
-def mlp(in_dim: int, out_dim: int, hidden: tuple[int, ...]) -> nn.Sequential:
+class MLP(nn.Sequential):
+    """Linear-ReLU stack ending in a linear layer whose product always runs in fp32.
+
+    Under ``torch.autocast`` (``precision="bf16"``) the hidden layers run in bfloat16 and the output layer
+    gets their activations cast back to fp32: a Q value near -20 in bfloat16 would be off by up to 0.06,
+    as large as many TD errors. Outside autocast this is a plain ``nn.Sequential`` (same parameter names).
+    """
+
+    def forward(self, x: torch.Tensor) -> torch.Tensor:
+        *hidden, head = self
+        for layer in hidden:
+            x = layer(x)
+        if x.dtype == torch.float32:
+            return head(x)
+        with torch.autocast(x.device.type, enabled=False):
+            return head(x.float())
+
+
+def mlp(in_dim: int, out_dim: int, hidden: tuple[int, ...]) -> MLP:
     """Linear-ReLU stack ending in a linear layer.
 
     The ReLUs work in place on the linear layer's fresh output (which its backward does not need): the same
@@ -20,7 +38,7 @@ def mlp(in_dim: int, out_dim: int, hidden: tuple[int, ...]) -> nn.Sequential:
         layers += [nn.Linear(in_dim, width), nn.ReLU(inplace=True)]
         in_dim = width
     layers.append(nn.Linear(in_dim, out_dim))
-    return nn.Sequential(*layers)
+    return MLP(*layers)
 
 
 class DeterministicActor(nn.Module):
