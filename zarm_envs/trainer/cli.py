@@ -31,8 +31,9 @@ def _train_parser() -> argparse.ArgumentParser:
         else:
             parser.add_argument(flag, type=type(default), **kwargs)
     parser.add_argument("--resume", metavar="RUN_DIR_OR_CHECKPOINT", default=None,
-                        help="continue a run from its checkpoint (the stored config is used; only --epochs, --precision, "
-                             "--device, --torch-threads, --progress-bar, --tensorboard, --run-dir may be given)")
+                        help="continue a run from its checkpoint (the stored config is used; only --epochs, "
+                             "--device, --torch-threads, --precision, --progress-bar, --tensorboard, --run-dir "
+                             "may be given)")
     parser.add_argument("--overwrite", action="store_true",
                         help="start a fresh run even if --run-dir already holds a checkpoint (it is replaced)")
     parser.formatter_class = argparse.RawDescriptionHelpFormatter
