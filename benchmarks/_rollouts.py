@@ -1,4 +1,4 @@
-"""Runs inside one side's interpreter: scripted success and reset statistics, printed as JSON."""
+"""Runs inside one side's interpreter: scripted success, reset and random-action statistics, printed as JSON."""
 
 from __future__ import annotations
 
@@ -16,14 +16,48 @@ from anchor_env import make
 from zarm_envs.scripted import POLICIES
 
 
-def scripted_success(side: str, task: str, seeds: int) -> float:
-    env, policy, wins = make(side, task), POLICIES[task], []
+def scripted_statistics(side: str, task: str, seeds: int) -> dict:
+    """Success at the last step, and the first step with success, of the scripted controller."""
+    env, policy, wins, first = make(side, task), POLICIES[task], [], []
     for seed in range(seeds):
         obs, _ = env.reset(seed=seed)
-        for _ in range(50):
+        hit = None
+        for t in range(50):
             obs, _, _, _, info = env.step(policy(obs))
+            if hit is None and info["is_success"]:
+                hit = t + 1
         wins.append(float(info["is_success"]))
-    return float(np.mean(wins))
+        if hit is not None:
+            first.append(hit)
+    return {"scripted success": float(np.mean(wins)),
+            "scripted first success step, median": float(np.median(first)) if first else float("nan")}
+
+
+def random_action_statistics(side: str, task: str, episodes: int) -> tuple[dict, list[list[float]]]:
+    """What uniform random actions do (the exploration HER starts from): cube moves and grip travel.
+
+    Episode i resets with seed 10,000 + i and plays actions drawn from numpy's default_rng(i), so both
+    sides see the same starts and the same open-loop actions. Also returns each episode's final grip
+    position, for a paired comparison.
+    """
+    env, moved, displacement, travel, grip_end = make(side, task), [], [], [], []
+    for episode in range(episodes):
+        obs, _ = env.reset(seed=10_000 + episode)
+        rng = np.random.default_rng(episode)
+        grip0, cube0 = obs["observation"][0:3].copy(), obs["observation"][3:6].copy()
+        for _ in range(50):
+            obs, _, _, _, _ = env.step(rng.uniform(-1.0, 1.0, 4).astype(np.float32))
+        grip, cube = obs["observation"][0:3], obs["observation"][3:6]
+        travel.append(np.linalg.norm(grip - grip0))
+        grip_end.append(grip.tolist())
+        if task != "reach":
+            displacement.append(np.linalg.norm(cube - cube0))
+            moved.append(displacement[-1] > 0.01)
+    stats = {"random: grip travel, mean [m]": float(np.mean(travel))}
+    if task != "reach":
+        stats["random: cube moved > 1 cm"] = float(np.mean(moved))
+        stats["random: cube displacement, mean [m]"] = float(np.mean(displacement))
+    return stats, grip_end
 
 
 def reset_statistics(side: str, task: str, resets: int) -> dict:
@@ -61,11 +95,15 @@ def main() -> None:
     parser.add_argument("--side", choices=["ours", "anchor"], required=True)
     parser.add_argument("--episodes", type=int, default=100)
     parser.add_argument("--resets", type=int, default=1000)
+    parser.add_argument("--random-episodes", type=int, default=300)
     args = parser.parse_args()
     result = {}
     for task in POLICIES:
-        result[task] = {"scripted success": scripted_success(args.side, task, args.episodes)}
+        result[task] = scripted_statistics(args.side, task, args.episodes)
         result[task].update(reset_statistics(args.side, task, args.resets))
+        random_stats, grip_end = random_action_statistics(args.side, task, args.random_episodes)
+        result[task].update(random_stats)
+        result[task]["_grip_end"] = grip_end
     print("RESULT " + json.dumps(result))
 
 

@@ -1,6 +1,10 @@
-"""Equivalence with the anchor: scripted success and reset statistics on the same seeds, side by side.
+"""Equivalence with the anchor: scripted success, reset and random-action statistics on the same seeds.
 
-    python benchmarks/equivalence.py [--episodes 100] [--resets 1000]
+    python benchmarks/equivalence.py [--episodes 100] [--resets 1000] [--random-episodes 300]
+
+The random-action rows replay the same seeded open-loop uniform actions on both sides: how often the cube
+moves (what HER exploration starts from) and how far the grip travels. The paired line after the table
+gives, per task, the median distance between the two sides' final grip positions over those episodes.
 
 Creates benchmarks/.anchor-venv (mujoco 3.11.0 + gymnasium-robotics 1.4.2) on first use.
 Fails (exit 1) if scripted success rates differ by more than 10 points on any task.
@@ -11,6 +15,7 @@ from __future__ import annotations
 import argparse
 import sys
 
+import numpy as np
 from anchor_env import anchor_python, run_side
 
 
@@ -18,18 +23,30 @@ def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--episodes", type=int, default=100)
     parser.add_argument("--resets", type=int, default=1000)
+    parser.add_argument("--random-episodes", type=int, default=300)
     args = parser.parse_args()
-    anchor = run_side("_rollouts.py", anchor_python(), "anchor", "--episodes", str(args.episodes), "--resets", str(args.resets))
-    ours = run_side("_rollouts.py", sys.executable, "ours", "--episodes", str(args.episodes), "--resets", str(args.resets))
+    side_args = ["--episodes", str(args.episodes), "--resets", str(args.resets),
+                 "--random-episodes", str(args.random_episodes)]
+    anchor = run_side("_rollouts.py", anchor_python(), "anchor", *side_args)
+    ours = run_side("_rollouts.py", sys.executable, "ours", *side_args)
     ok = True
-    print(f"seeds 0..{args.episodes - 1} for scripted episodes, 0..{args.resets - 1} for resets\n")
+    print(f"seeds 0..{args.episodes - 1} for scripted episodes, 0..{args.resets - 1} for resets, "
+          f"{args.random_episodes} random-action episodes\n")
     print("| task | quantity | anchor (Fetch v4) | ours | difference |\n|---|---|---|---|---|")
+    paired = {}
     for task, values in anchor.items():
         for key, a in values.items():
+            if key.startswith("_"):
+                continue
             b = ours[task][key]
             print(f"| {task} | {key} | {a:.4f} | {b:.4f} | {b - a:+.4f} |")
         gap = abs(ours[task]["scripted success"] - values["scripted success"])
         ok &= gap <= 0.10
+        distance = np.linalg.norm(np.array(values["_grip_end"]) - np.array(ours[task]["_grip_end"]), axis=1)
+        paired[task] = (np.median(distance), np.percentile(distance, 90))
+    print("\nfinal grip position after the same random actions, ours against the anchor (median / p90):")
+    for task, (median, p90) in paired.items():
+        print(f"  {task}: {1000 * median:.1f} / {1000 * p90:.1f} mm")
     print("\nscripted success within 10 points on every task:", "yes" if ok else "NO")
     return 0 if ok else 1
 
