@@ -19,6 +19,7 @@ crossing (unsmoothed seed mean) is reported too. A run that stopped before that 
     python benchmarks/trainer_curves.py --summarize out/curves      # table + curves.png from the CSV only
     python benchmarks/trainer_curves.py --summarize a.csv b/ --max-epoch 50 --plot ab.png   # merged runs
     python benchmarks/trainer_curves.py --summarize old.csv "beta annealed=new/" --only-replays pher-rank
+    python benchmarks/trainer_curves.py --summarize out/curves --per-seed   # and one line per seed
 """
 
 from __future__ import annotations
@@ -41,7 +42,7 @@ SMOOTH = 5
 def epochs_to(curve: list[float], threshold: float, smooth: int) -> int | None:
     """First 1-based epoch whose trailing moving average is >= threshold and stays so; None if never."""
     if smooth > 1:
-        curve = [sum(curve[max(0, i - smooth + 1): i + 1]) / (i + 1 - max(0, i - smooth + 1)) for i in range(len(curve))]
+        curve = moving_average(curve, smooth)
     first = None
     for i, value in enumerate(curve):
         if value >= threshold:
@@ -49,6 +50,40 @@ def epochs_to(curve: list[float], threshold: float, smooth: int) -> int | None:
         else:
             first = None
     return first
+
+
+def moving_average(curve: list[float], smooth: int) -> list[float]:
+    """Trailing moving average over up to `smooth` epochs (fewer at the start)."""
+    return [sum(curve[max(0, i - smooth + 1): i + 1]) / (i + 1 - max(0, i - smooth + 1)) for i in range(len(curve))]
+
+
+def first_at_least(curve: list[float], threshold: float) -> int | str:
+    """First 1-based epoch with a value >= threshold ("-" if none)."""
+    return next((i + 1 for i, v in enumerate(curve) if v >= threshold), "-")
+
+
+def summarize_seeds(rows: list[dict], last: int = 10) -> list[dict]:
+    """One line per (env, algo, replay, seed): when its own MA5 first reaches 0.5 and 0.9, when it reaches
+    0.9 and stays, its best MA5, and its mean test success over its last `last` epochs."""
+    groups: dict[tuple, dict[int, float]] = defaultdict(dict)
+    for r in rows:
+        groups[(r["env"], r["algo"], r["replay"], int(r["seed"]))][int(r["epoch"])] = float(r["test_success"])
+    out = []
+    for (env, algo, replay, seed), by_epoch in sorted(groups.items()):
+        curve = [by_epoch[e] for e in sorted(by_epoch)]
+        smoothed = moving_average(curve, SMOOTH)
+        n = len(curve)
+
+        stays = epochs_to(curve, 0.9, SMOOTH)
+        tail = curve[-last:]
+        out.append({"env": env, "algo": algo, "replay": replay, "seed": seed, "epochs": n,
+                    f"first_ma{SMOOTH}_0.5": first_at_least(smoothed, 0.5), f"first_ma{SMOOTH}_0.9": first_at_least(smoothed, 0.9),
+                    f"ma{SMOOTH}_0.9_stays": stays if stays is not None else "-",
+                    "first_raw_0.9": first_at_least(curve, 0.9),
+                    f"best_ma{SMOOTH}": round(max(smoothed), 3) if smoothed else float("nan"),
+                    f"last_{last}_epochs": f"{n - len(tail) + 1}-{n}",
+                    f"mean_last_{last}": round(sum(tail) / len(tail), 3) if tail else float("nan")})
+    return out
 
 
 def summarize(rows: list[dict]) -> list[dict]:
@@ -62,8 +97,7 @@ def summarize(rows: list[dict]) -> list[dict]:
         mean = [sum(by_seed[s][e] for s in by_seed) / len(by_seed) for e in range(1, n_epochs + 1)]
         line = {"env": env, "algo": algo, "replay": replay, "seeds": len(by_seed), "epochs_measured": n_epochs,
                 "final_mean_success": round(mean[-1], 3) if mean else float("nan"),
-                "best_smoothed": round(max(sum(mean[max(0, i - SMOOTH + 1): i + 1]) / (i + 1 - max(0, i - SMOOTH + 1))
-                                           for i in range(n_epochs)), 3) if mean else float("nan")}
+                "best_smoothed": round(max(moving_average(mean, SMOOTH)), 3) if mean else float("nan")}
         for th in THRESHOLDS:
             smoothed = epochs_to(mean, th, SMOOTH)
             raw = next((i + 1 for i, v in enumerate(mean) if v >= th), None)
@@ -203,6 +237,9 @@ def main() -> None:
     parser.add_argument("--only-replays", nargs="+", default=None, help="with --summarize: keep only these replays")
     parser.add_argument("--max-epoch", type=int, default=None, help="with --summarize: ignore later epochs")
     parser.add_argument("--plot", default=None, help="with --summarize: where to write the PNG")
+    parser.add_argument("--per-seed", action="store_true",
+                        help="with --summarize: also print one line per seed (its own MA5 crossings, best MA5, "
+                             "mean of its last 10 epochs)")
     args = parser.parse_args()
     if args.summarize:
         rows = [r for out in args.summarize for r in tagged_rows(out)]
@@ -211,6 +248,9 @@ def main() -> None:
         if args.max_epoch is not None:
             rows = [r for r in rows if int(r["epoch"]) <= args.max_epoch]
         print_table(summarize(rows))
+        if args.per_seed:
+            print()
+            print_table(summarize_seeds(rows))
         only = Path(args.summarize[0].split("=")[-1])
         if args.plot or (len(args.summarize) == 1 and only.suffix != ".csv"):
             plot(rows, Path(args.plot) if args.plot else only / "curves.png")

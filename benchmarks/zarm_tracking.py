@@ -20,10 +20,10 @@ import mujoco
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
-import zarm_envs  # noqa: E402,F401
-from zarm_envs.envs.zarm import WORKSPACE_HIGH, WORKSPACE_LOW  # noqa: E402
-from zarm_envs.robots.zarm_s622 import HOME  # noqa: E402
-from zarm_envs.scripted import policy_for  # noqa: E402
+import zarm_envs  # noqa: F401
+from zarm_envs.envs.zarm import WORKSPACE_HIGH, WORKSPACE_LOW
+from zarm_envs.robots.zarm_s622 import HOME
+from zarm_envs.scripted import policy_for
 
 
 def scripted_success(env_id: str, episodes: int) -> float:
