@@ -20,6 +20,7 @@ crossing (unsmoothed seed mean) is reported too. A run that stopped before that 
     python benchmarks/trainer_curves.py --summarize a.csv b/ --max-epoch 50 --plot ab.png   # merged runs
     python benchmarks/trainer_curves.py --summarize old.csv "beta annealed=new/" --only-replays pher-rank
     python benchmarks/trainer_curves.py --summarize out/curves --per-seed   # and one line per seed
+    python benchmarks/trainer_curves.py --summarize out/curves --compare her pher-rank   # per-seed test
 """
 
 from __future__ import annotations
@@ -83,6 +84,65 @@ def summarize_seeds(rows: list[dict], last: int = 10) -> list[dict]:
                     f"best_ma{SMOOTH}": round(max(smoothed), 3) if smoothed else float("nan"),
                     f"last_{last}_epochs": f"{n - len(tail) + 1}-{n}",
                     f"mean_last_{last}": round(sum(tail) / len(tail), 3) if tail else float("nan")})
+    return out
+
+
+def seed_convergence(rows: list[dict]) -> dict[tuple, dict[int, tuple[int, bool]]]:
+    """Per (env, algo, replay) and seed: (epoch, converged). converged: the seed's own MA5 is >= 0.9 from
+    that epoch on; otherwise the epoch is the seed's last one (right-censored: not converged by then)."""
+    curves: dict[tuple, dict[int, dict[int, float]]] = defaultdict(lambda: defaultdict(dict))
+    for r in rows:
+        curves[(r["env"], r["algo"], r["replay"])][int(r["seed"])][int(r["epoch"])] = float(r["test_success"])
+    out: dict[tuple, dict[int, tuple[int, bool]]] = {}
+    for key, by_seed in curves.items():
+        out[key] = {}
+        for seed, by_epoch in by_seed.items():
+            stays = epochs_to([by_epoch[e] for e in sorted(by_epoch)], 0.9, SMOOTH)
+            out[key][seed] = (stays, True) if stays is not None else (len(by_epoch), False)
+    return out
+
+
+def logrank_permutation(treated: list[tuple[int, bool]], baseline: list[tuple[int, bool]]) -> tuple[float, float]:
+    """Log-rank statistic of `treated` against `baseline` (positive: treated converges earlier) and its exact
+    one-sided permutation p-value: the share of all ways to split the pooled seeds into groups of these sizes
+    whose statistic is at least as large. Exact for few seeds, where the asymptotic p-value is not."""
+    from itertools import combinations
+
+    from scipy.stats import CensoredData, logrank
+
+    pooled = treated + baseline
+
+    def statistic(group: tuple[int, ...]) -> float:
+        def data(idx):
+            return CensoredData(uncensored=[pooled[i][0] for i in idx if pooled[i][1]],
+                                right=[pooled[i][0] for i in idx if not pooled[i][1]])
+        rest = [i for i in range(len(pooled)) if i not in group]
+        return float(logrank(data(group), data(rest)).statistic)
+
+    if not any(converged for _, converged in pooled):
+        return float("nan"), 1.0
+    observed = statistic(tuple(range(len(treated))))
+    splits = [statistic(group) for group in combinations(range(len(pooled)), len(treated))]
+    return observed, sum(s >= observed - 1e-12 for s in splits) / len(splits)
+
+
+def compare_replays(rows: list[dict], baseline: str, treated: str) -> list[dict]:
+    """Per (env, algo): each seed's epochs to MA5 >= 0.9 that stays for both replays (">N": not by its last
+    epoch N), how many converged, and the exact permutation log-rank p-value that `treated` converges earlier."""
+    conv = seed_convergence(rows)
+    out = []
+    for env, algo in sorted({(e, a) for e, a, _ in conv}):
+        a, b = conv.get((env, algo, treated)), conv.get((env, algo, baseline))
+        if not a or not b:
+            continue
+        stat, p = logrank_permutation([a[s] for s in sorted(a)], [b[s] for s in sorted(b)])
+
+        def times(group):
+            return " ".join(f"s{s}:{t}" if c else f"s{s}:>{t}" for s, (t, c) in sorted(group.items()))
+        out.append({"env": env, "algo": algo, f"{treated} epochs to MA5 0.9 stays": times(a),
+                    f"{baseline} epochs to MA5 0.9 stays": times(b),
+                    "converged": f"{sum(c for _, c in a.values())}/{len(a)} vs {sum(c for _, c in b.values())}/{len(b)}",
+                    "logrank z": round(stat, 2), "exact one-sided p": round(p, 3)})
     return out
 
 
@@ -237,6 +297,9 @@ def main() -> None:
     parser.add_argument("--only-replays", nargs="+", default=None, help="with --summarize: keep only these replays")
     parser.add_argument("--max-epoch", type=int, default=None, help="with --summarize: ignore later epochs")
     parser.add_argument("--plot", default=None, help="with --summarize: where to write the PNG")
+    parser.add_argument("--compare", nargs=2, metavar=("BASELINE", "TREATED"), default=None,
+                        help="with --summarize: per-seed epochs to MA5 >= 0.9 that stays, and an exact permutation "
+                             "log-rank test that TREATED converges earlier than BASELINE (e.g. --compare her pher-rank)")
     parser.add_argument("--per-seed", action="store_true",
                         help="with --summarize: also print one line per seed (its own MA5 crossings, best MA5, "
                              "mean of its last 10 epochs)")
@@ -251,6 +314,9 @@ def main() -> None:
         if args.per_seed:
             print()
             print_table(summarize_seeds(rows))
+        if args.compare:
+            print()
+            print_table(compare_replays(rows, *args.compare))
         only = Path(args.summarize[0].split("=")[-1])
         if args.plot or (len(args.summarize) == 1 and only.suffix != ".csv"):
             plot(rows, Path(args.plot) if args.plot else only / "curves.png")

@@ -1,0 +1,50 @@
+"""The statistics behind the README's learning-curve claims (benchmarks/trainer_curves.py)."""
+
+import importlib.util
+from pathlib import Path
+
+import pytest
+
+_PATH = Path(__file__).resolve().parents[2] / "benchmarks" / "trainer_curves.py"
+_spec = importlib.util.spec_from_file_location("trainer_curves", _PATH)
+curves = importlib.util.module_from_spec(_spec)
+_spec.loader.exec_module(curves)
+
+
+def _rows(replay: str, seed: int, success: list[float]) -> list[dict]:
+    return [{"env": "E", "algo": "a", "replay": replay, "seed": str(seed), "epoch": str(i + 1),
+             "test_success": str(v)} for i, v in enumerate(success)]
+
+
+def test_seed_convergence_is_the_first_epoch_whose_ma5_stays_at_0_9_else_censored():
+    rows = _rows("x", 0, [0.0] * 5 + [1.0] * 10) + _rows("x", 1, [1.0] * 5 + [0.0] * 5 + [0.5] * 2)
+    conv = curves.seed_convergence(rows)[("E", "a", "x")]
+    assert conv[0] == (10, True)  # MA5 at epoch 9 (epochs 5-9) is 4/5; from epoch 10 on it is 1.0
+    assert conv[1] == (12, False)  # reached 0.9 early but fell: censored at its last epoch
+
+
+def test_permutation_p_value_is_exact_on_a_hand_example():
+    # Both treated seeds converge, both baseline seeds never do: the observed split is the most extreme of
+    # the C(4, 2) = 6 splits, and the only one that extreme, so p = 1/6.
+    stat, p = curves.logrank_permutation([(10, True), (20, True)], [(50, False), (50, False)])
+    assert stat > 0
+    assert p == pytest.approx(1 / 6)
+    # Swapping the groups turns the sign; every split is at least as large as the least extreme one.
+    stat_swapped, p_swapped = curves.logrank_permutation([(50, False), (50, False)], [(10, True), (20, True)])
+    assert stat_swapped == pytest.approx(-stat)
+    assert p_swapped == pytest.approx(1.0)
+
+
+def test_no_converged_seed_gives_no_evidence():
+    stat, p = curves.logrank_permutation([(50, False)], [(50, False)])
+    assert p == 1.0
+
+
+def test_compare_replays_reports_times_counts_and_p():
+    rows = (_rows("pher", 0, [0.0] * 3 + [1.0] * 9) + _rows("pher", 1, [0.0] * 4 + [1.0] * 8)
+            + _rows("her", 0, [0.0] * 12) + _rows("her", 1, [0.2] * 12))
+    (line,) = curves.compare_replays(rows, "her", "pher")
+    assert line["pher epochs to MA5 0.9 stays"] == "s0:8 s1:9"
+    assert line["her epochs to MA5 0.9 stays"] == "s0:>12 s1:>12"
+    assert line["converged"] == "2/2 vs 0/2"
+    assert line["exact one-sided p"] == pytest.approx(1 / 6, abs=1e-3)
