@@ -16,6 +16,8 @@ crossing (unsmoothed seed mean) is reported too. A run that stopped before that 
 
     python benchmarks/trainer_curves.py --envs zarm_envs/FetchPush-v0 --algos ddpg td3 --seeds 0 1 --epochs 100
     python benchmarks/trainer_curves.py --envs zarm_envs/FetchPickAndPlace-v0 --algos td3 --seeds 0 1 --epochs 150
+    python benchmarks/trainer_curves.py --envs zarm_envs/FetchPush-v0 --algos ddpg --seeds 0 --epochs 150 \
+        --set target_update=update polyak=0.99 lr_critic=0.002 buffer_size=204000 --out out/drlib_recipe
     python benchmarks/trainer_curves.py --summarize out/curves      # table + curves.png from the CSV only
     python benchmarks/trainer_curves.py --summarize a.csv b/ --max-epoch 50 --plot ab.png   # merged runs
     python benchmarks/trainer_curves.py --summarize old.csv "beta annealed=new/" --only-replays pher-rank
@@ -279,6 +281,26 @@ def claim_folder(out: Path) -> None:
     lock.write_text(str(os.getpid()))
 
 
+def config_overrides(items: list[str]) -> dict:
+    """`FIELD=VALUE` strings as TrainConfig keyword arguments, each value parsed as its field's type."""
+    import dataclasses
+
+    from zarm_envs.trainer import TrainConfig
+
+    defaults = TrainConfig()
+    fields = {f.name for f in dataclasses.fields(TrainConfig)}
+    out = {}
+    for item in items:
+        name, sep, value = item.partition("=")
+        if not sep or name not in fields or name in ("env", "algo", "replay", "seed", "epochs", "run_dir"):
+            sys.exit(f"--set {item!r}: expected FIELD=VALUE with FIELD a TrainConfig field other than the job's own "
+                     f"(env, algo, replay, seed, epochs, run_dir)")
+        kind = type(getattr(defaults, name))
+        out[name] = tuple(int(v) for v in value.split(",")) if kind is tuple else (
+            value.lower() in ("1", "true", "yes") if kind is bool else kind(value))
+    return out
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--envs", nargs="+", default=["zarm_envs/FetchPush-v0"])
@@ -289,6 +311,8 @@ def main() -> None:
     parser.add_argument("--test-episodes", type=int, default=20)
     parser.add_argument("--time-budget-s", type=float, default=float("inf"), help="stop starting epochs after this")
     parser.add_argument("--out", default="out/curves")
+    parser.add_argument("--set", nargs="+", default=[], metavar="FIELD=VALUE",
+                        help="TrainConfig overrides for every new job, e.g. --set target_update=update polyak=0.99")
     parser.add_argument("--summarize", metavar="OUT", nargs="+", default=None,
                         help="only print the table for OUT/curves.csv (and write OUT/curves.png); several OUTs "
                              "(folders or CSV files) are merged, plotted only with --plot. TAG=OUT shows the "
@@ -325,6 +349,7 @@ def main() -> None:
     from zarm_envs.trainer import TrainConfig
     from zarm_envs.trainer.loop import config_for_resume, train
 
+    overrides = config_overrides(args.set)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     claim_folder(out)
@@ -349,7 +374,7 @@ def main() -> None:
             else:
                 cfg = TrainConfig(env=env, algo=algo, replay=replay, seed=seed, epochs=args.epochs,
                                   n_test_episodes=args.test_episodes, run_dir=str(run_dir), progress_bar=False,
-                                  tensorboard=False)
+                                  tensorboard=False, **overrides).validate()
                 payload = None
             train(cfg, resume_payload=payload, stop_after_epochs=1)
             write_curves(out, jobs)

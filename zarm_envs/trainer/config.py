@@ -16,6 +16,7 @@ ALGOS = ("ddpg", "td3", "sac")
 REPLAYS = ("her", "pher-rank", "pher-prop")
 GOAL_STRATEGIES = ("future", "final", "episode")
 PRECISIONS = ("fp32", "bf16")
+TARGET_UPDATES = ("cycle", "update")
 
 
 @dataclass
@@ -53,7 +54,10 @@ class TrainConfig:
     gamma: float = 0.98
     """Discount factor; targets are clipped to [-1/(1-gamma), 0]."""
     polyak: float = 0.95
-    """Target networks: theta_targ <- polyak * theta_targ + (1 - polyak) * theta, once per cycle."""
+    """Target networks: theta_targ <- polyak * theta_targ + (1 - polyak) * theta, at every target_update."""
+    target_update: str = "cycle"
+    """When the targets are averaged: cycle (once after each cycle's updates, as baselines) or update (after
+    every gradient step, as Spinning Up and DRLib, where polyak is 0.99 or 0.995)."""
     action_l2: float = 1.0
     """DDPG/TD3: weight of the L2 penalty on the actor's (normalised) actions."""
     random_eps: float = -1.0
@@ -149,6 +153,8 @@ class TrainConfig:
             raise ConfigError(f"hidden must be a non-empty list of positive widths, got {self.hidden}")
         if not (self.device == "cpu" or self.device.startswith("cuda")):
             raise ConfigError(f"unknown device {self.device!r}; use cpu, cuda or cuda:N")
+        if self.target_update not in TARGET_UPDATES:
+            raise ConfigError(f"unknown target_update {self.target_update!r}; choose one of {', '.join(TARGET_UPDATES)}")
         if self.precision not in PRECISIONS:
             raise ConfigError(f"unknown precision {self.precision!r}; choose one of {', '.join(PRECISIONS)}")
         return self

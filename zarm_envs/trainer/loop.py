@@ -202,7 +202,9 @@ def run_cycle(run: Run) -> None:
         for key, value in train_step(run).items():
             acc[key] = acc.get(key, 0.0) + value
         p.updates += 1
-    if cfg.updates_per_cycle:
+        if cfg.target_update == "update":
+            run.agent.update_targets()
+    if cfg.updates_per_cycle and cfg.target_update == "cycle":
         run.agent.update_targets()
     t2 = time.perf_counter()
     acc["rollout_s"] = acc.get("rollout_s", 0.0) + (t1 - t0)

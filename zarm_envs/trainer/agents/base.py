@@ -43,11 +43,14 @@ class Agent(ABC):
         """One gradient step; returns |TD error| per sample (for priorities) and scalar metrics."""
 
     def update_targets(self) -> None:
-        """Polyak-average every (online, target) pair."""
+        """Polyak-average every (online, target) pair (one fused multiply and add over all tensors)."""
+        online, target = [], []
+        for net, target_net in self.target_pairs():
+            online.extend(net.parameters())
+            target.extend(target_net.parameters())
         with torch.no_grad():
-            for online, target in self.target_pairs():
-                for p, tp in zip(online.parameters(), target.parameters()):
-                    tp.mul_(self.cfg.polyak).add_(p, alpha=1.0 - self.cfg.polyak)
+            torch._foreach_mul_(target, self.cfg.polyak)
+            torch._foreach_add_(target, online, alpha=1.0 - self.cfg.polyak)
 
     # --- what subclasses declare --------------------------------------------------------------------
     @abstractmethod
