@@ -65,11 +65,13 @@ def describe(env: gym.Env) -> EnvSpec:
 
 
 def reward_fn(env: gym.Env):
-    """The env's batched reward as ``f(achieved_goal, desired_goal)`` (called by keyword, info=None)."""
+    """The env's batched reward as ``f(achieved_goal, desired_goal)``, called positionally with info=None:
+    the goal-env convention fixes the order, not the names (gymnasium-robotics' Fetch calls its second
+    parameter ``goal``)."""
     compute = env.unwrapped.compute_reward
 
     def reward(achieved_goal: np.ndarray, desired_goal: np.ndarray) -> np.ndarray:
-        return compute(achieved_goal=achieved_goal, desired_goal=desired_goal, info=None)
+        return compute(achieved_goal, desired_goal, None)
 
     return reward
 
