@@ -41,22 +41,38 @@ def random_action_statistics(side: str, task: str, episodes: int) -> tuple[dict,
     position, for a paired comparison.
     """
     env, moved, displacement, travel, grip_end = make(side, task), [], [], [], []
+    max_tilt, max_gap, fell = [], [], []
     for episode in range(episodes):
         obs, _ = env.reset(seed=10_000 + episode)
         rng = np.random.default_rng(episode)
         grip0, cube0 = obs["observation"][0:3].copy(), obs["observation"][3:6].copy()
+        tilt, gap, low = 0.0, 0.0, False
         for _ in range(50):
             obs, _, _, _, _ = env.step(rng.uniform(-1.0, 1.0, 4).astype(np.float32))
+            o = obs["observation"]
+            fingers = o[3:5] if task == "reach" else o[9:11]  # the Fetch observation layouts
+            gap = max(gap, float(fingers.sum()))
+            if task != "reach":
+                # Tilt of the cube's z axis from vertical: R[2,2] = cos(rx) cos(ry) for xyz Euler angles.
+                tilt = max(tilt, float(np.degrees(np.arccos(np.clip(np.cos(o[11]) * np.cos(o[12]), -1, 1)))))
+                low = low or bool(o[5] < cube0[2] - 0.05)
+        max_tilt.append(tilt)
+        max_gap.append(gap)
+        fell.append(low)
         grip, cube = obs["observation"][0:3], obs["observation"][3:6]
         travel.append(np.linalg.norm(grip - grip0))
         grip_end.append(grip.tolist())
         if task != "reach":
             displacement.append(np.linalg.norm(cube - cube0))
             moved.append(displacement[-1] > 0.01)
-    stats = {"random: grip travel, mean [m]": float(np.mean(travel))}
+    stats = {"random: grip travel, mean [m]": float(np.mean(travel)),
+             "random: finger gap, episode max, mean [mm]": 1000 * float(np.mean(max_gap))}
     if task != "reach":
         stats["random: cube moved > 1 cm"] = float(np.mean(moved))
         stats["random: cube displacement, mean [m]"] = float(np.mean(displacement))
+        stats["random: cube tilted > 10 deg"] = float(np.mean(np.array(max_tilt) > 10))
+        stats["random: cube tilt, episode max, mean [deg]"] = float(np.mean(max_tilt))
+        stats["random: cube fell below the table top"] = float(np.mean(fell))
     return stats, grip_end
 
 
