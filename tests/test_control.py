@@ -55,6 +55,19 @@ def test_blocked_gripper_ignores_the_gripper_command(env_id):
     np.testing.assert_allclose(obs["observation"][fingers], 0.0, atol=1e-4)
 
 
+@pytest.mark.parametrize("env_id", ["zarm_envs/FetchReach-v0", "zarm_envs/FetchPush-v0"])
+def test_blocked_fingers_stay_shut_under_random_actions(env_id):
+    """The anchor puts blocked fingers back at 0 after every step, whatever pushed them (table, cube)."""
+    env = make(env_id)
+    fingers = slice(3, 5) if "Reach" in env_id else slice(9, 11)
+    rng = np.random.default_rng(0)
+    for episode in range(4):
+        env.reset(seed=episode)
+        for _ in range(50):
+            obs, *_ = env.step(rng.uniform(-1, 1, 4).astype(np.float32))
+            np.testing.assert_array_equal(obs["observation"][fingers], 0.0)
+
+
 def test_hand_keeps_pointing_down():
     env = make("zarm_envs/FetchPush-v0")
     env.reset(seed=0)

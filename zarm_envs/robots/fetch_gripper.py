@@ -84,3 +84,11 @@ class FetchGripper(Robot):
         if not self.block_gripper:
             # Position servo target = current finger position + command (clipped to ctrlrange): bang-bang.
             data.ctrl[self._finger_act] = data.qpos[self._finger_qpos] + gripper
+
+    def simulate(self, model: mujoco.MjModel, data: mujoco.MjData, n_substeps: int) -> None:
+        mujoco.mj_step(model, data, nstep=n_substeps)
+        if self.block_gripper:
+            # As the anchor's step callback: a blocked gripper's fingers are put back shut after every
+            # control step (positions only; their velocities stay as the physics left them).
+            data.qpos[self._finger_qpos] = 0.0
+            mujoco.mj_forward(model, data)
