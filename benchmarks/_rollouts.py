@@ -41,7 +41,7 @@ def random_action_statistics(side: str, task: str, episodes: int) -> tuple[dict,
     position, for a paired comparison.
     """
     env, moved, displacement, travel, grip_end = make(side, task), [], [], [], []
-    max_tilt, max_gap, fell = [], [], []
+    max_tilt, max_gap, fell, finger_speed = [], [], [], []
     for episode in range(episodes):
         obs, _ = env.reset(seed=10_000 + episode)
         rng = np.random.default_rng(episode)
@@ -52,6 +52,8 @@ def random_action_statistics(side: str, task: str, episodes: int) -> tuple[dict,
             o = obs["observation"]
             fingers = o[3:5] if task == "reach" else o[9:11]  # the Fetch observation layouts
             gap = max(gap, float(fingers.sum()))
+            finger_vel = o[8:10] if task == "reach" else o[23:25]  # velocity x dt [m per step]
+            finger_speed.append(float(np.abs(finger_vel).mean()))
             if task != "reach":
                 # Tilt of the cube's z axis from vertical: R[2,2] = cos(rx) cos(ry) for xyz Euler angles.
                 tilt = max(tilt, float(np.degrees(np.arccos(np.clip(np.cos(o[11]) * np.cos(o[12]), -1, 1)))))
@@ -66,7 +68,8 @@ def random_action_statistics(side: str, task: str, episodes: int) -> tuple[dict,
             displacement.append(np.linalg.norm(cube - cube0))
             moved.append(displacement[-1] > 0.01)
     stats = {"random: grip travel, mean [m]": float(np.mean(travel)),
-             "random: finger gap, episode max, mean [mm]": 1000 * float(np.mean(max_gap))}
+             "random: finger gap, episode max, mean [mm]": 1000 * float(np.mean(max_gap)),
+             "random: finger speed x dt, mean |.| [mm/step]": 1000 * float(np.mean(finger_speed))}
     if task != "reach":
         stats["random: cube moved > 1 cm"] = float(np.mean(moved))
         stats["random: cube displacement, mean [m]"] = float(np.mean(displacement))
