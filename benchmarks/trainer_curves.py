@@ -320,6 +320,9 @@ def main() -> None:
                              "the priorities do not touch uniform HER)")
     parser.add_argument("--only-replays", nargs="+", default=None, help="with --summarize: keep only these replays")
     parser.add_argument("--max-epoch", type=int, default=None, help="with --summarize: ignore later epochs")
+    parser.add_argument("--merge-envs", metavar="NAME", default=None,
+                        help="with --summarize: rename every env to NAME, so that --compare can pair tagged runs "
+                             "made on different envs (e.g. ours against the anchor's)")
     parser.add_argument("--plot", default=None, help="with --summarize: where to write the PNG")
     parser.add_argument("--compare", nargs=2, metavar=("BASELINE", "TREATED"), default=None,
                         help="with --summarize: per-seed epochs to MA5 >= 0.9 that stays, and an exact permutation "
@@ -334,6 +337,9 @@ def main() -> None:
             rows = [r for r in rows if r["replay"].split(" [")[0] in args.only_replays]
         if args.max_epoch is not None:
             rows = [r for r in rows if int(r["epoch"]) <= args.max_epoch]
+        if args.merge_envs is not None:
+            for r in rows:
+                r["env"] = args.merge_envs
         print_table(summarize(rows))
         if args.per_seed:
             print()
