@@ -382,9 +382,12 @@ def main() -> None:
                                   n_test_episodes=args.test_episodes, run_dir=str(run_dir), progress_bar=False,
                                   tensorboard=False, **overrides).validate()
                 payload = None
-            train(cfg, resume_payload=payload, stop_after_epochs=1)
+            result = train(cfg, resume_payload=payload, stop_after_epochs=1)
             write_curves(out, jobs)
             sys.stdout.flush()
+            if result.stopped_by_user:
+                print("Ctrl-C: stopped; rerun the same command to resume", flush=True)
+                return
     write_curves(out, jobs)
     print_table(summarize(read_rows(out)))
     plot(read_rows(out), out / "curves.png")

@@ -19,7 +19,7 @@ def test_stop_and_resume_equals_an_uninterrupted_run(tmp_path, replay):
     straight = train(small_config(tmp_path / "a", **base))
 
     stopped = train(small_config(tmp_path / "b", **base), stop_after_cycles=6)  # epoch 2, cycle 2
-    assert stopped.interrupted and len(stopped.history) == 1
+    assert stopped.interrupted and not stopped.stopped_by_user and len(stopped.history) == 1
     payload = checkpoint.load(stopped.run_dir)
     assert (payload["progress"]["epoch"], payload["progress"]["cycle"]) == (1, 2)
     assert payload["replay"]["n_episodes"] == 6  # the buffer is in the checkpoint
@@ -45,13 +45,34 @@ def test_one_epoch_per_call_equals_an_uninterrupted_run_beta_included(tmp_path):
             "n_test_episodes": 1}
     straight = train(small_config(tmp_path / "a", **base))
     sliced = train(small_config(tmp_path / "b", **base), stop_after_epochs=1)
-    assert sliced.interrupted and len(sliced.history) == 1
+    assert sliced.interrupted and not sliced.stopped_by_user and len(sliced.history) == 1
     while sliced.interrupted:
         cfg, payload = config_for_resume(sliced.run_dir)
         sliced = train(cfg, resume_payload=payload, stop_after_epochs=1)
     assert [row["beta"] for row in straight.history] == pytest.approx([0.6, 0.8, 1.0])
     for a, b in zip(straight.history, sliced.history, strict=True):
         assert {k: a[k] for k in KEYS} == {k: b[k] for k in KEYS}
+
+
+def test_ctrl_c_saves_at_the_end_of_the_cycle_and_says_it_was_the_user(tmp_path, monkeypatch):
+    """A driver looping over runs (benchmarks/trainer_curves.py) needs to tell Ctrl-C from its own limits."""
+    import signal
+
+    from zarm_envs.trainer import loop
+
+    original, calls = loop.run_cycle, []
+
+    def cycle_then_ctrl_c(run):
+        original(run)
+        calls.append(1)
+        if len(calls) == 3:
+            signal.raise_signal(signal.SIGINT)  # as a Ctrl-C during the third cycle
+
+    monkeypatch.setattr(loop, "run_cycle", cycle_then_ctrl_c)
+    result = train(small_config(tmp_path, epochs=2, cycles_per_epoch=2, updates_per_cycle=5, n_test_episodes=1))
+    assert result.interrupted and result.stopped_by_user
+    payload = checkpoint.load(result.run_dir)
+    assert (payload["progress"]["epoch"], payload["progress"]["cycle"]) == (1, 1)  # epoch 2, first cycle done
 
 
 def test_resume_can_extend_epochs_but_not_change_the_algorithm(tmp_path):

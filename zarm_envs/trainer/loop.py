@@ -85,6 +85,9 @@ class RunResult:
     run_dir: Path
     history: list[dict[str, Any]]
     interrupted: bool
+    """The run stopped before its planned epochs (Ctrl-C, or a ``stop_after_*`` limit); resumable."""
+    stopped_by_user: bool = False
+    """The stop was a Ctrl-C (SIGINT), not a ``stop_after_*`` limit: a caller looping over runs should stop."""
 
 
 @dataclass
@@ -346,7 +349,7 @@ def train(cfg: TrainConfig, resume_payload: dict[str, Any] | None = None,
                     if stop.requested or (stop_after_cycles is not None and cycles_this_call >= stop_after_cycles):
                         checkpoint.save(ckpt_path, checkpoint_payload(run))
                         _say(bar, f"stopped at epoch {p.epoch} cycle {p.cycle}; checkpoint saved to {ckpt_path}")
-                        return RunResult(run_dir, p.history, interrupted=True)
+                        return RunResult(run_dir, p.history, interrupted=True, stopped_by_user=stop.requested)
                 row = finish_epoch(run, wall_clock)
                 checkpoint.save(ckpt_path, checkpoint_payload(run))
                 logger.log_epoch(p.history, title)
@@ -357,7 +360,7 @@ def train(cfg: TrainConfig, resume_payload: dict[str, Any] | None = None,
                     break
                 if stop.requested and p.epoch < cfg.epochs:  # Ctrl-C during the evaluation: saved just above
                     _say(bar, f"stopped after epoch {p.epoch}; checkpoint saved to {ckpt_path}")
-                    return RunResult(run_dir, p.history, interrupted=True)
+                    return RunResult(run_dir, p.history, interrupted=True, stopped_by_user=True)
                 epochs_this_call += 1
                 if stop_after_epochs is not None and epochs_this_call >= stop_after_epochs and p.epoch < cfg.epochs:
                     return RunResult(run_dir, p.history, interrupted=True)
