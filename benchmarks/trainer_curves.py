@@ -132,6 +132,11 @@ def compare_replays(rows: list[dict], baseline: str, treated: str) -> list[dict]
     """Per (env, algo): each seed's epochs to MA5 >= 0.9 that stays for both replays (">N": not by its last
     epoch N), how many converged, and the exact permutation log-rank p-value that `treated` converges earlier."""
     conv = seed_convergence(rows)
+    replays = sorted({replay for _, _, replay in conv})
+    for name in (baseline, treated):
+        if name not in replays:
+            raise SystemExit(f"--compare: no rows have replay {name!r}; the inputs have {replays} "
+                             "(a TAG=OUT input renames its prioritized replays to 'NAME [TAG]')")
     out = []
     for env, algo in sorted({(e, a) for e, a, _ in conv}):
         a, b = conv.get((env, algo, treated)), conv.get((env, algo, baseline))

@@ -48,3 +48,9 @@ def test_compare_replays_reports_times_counts_and_p():
     assert line["her epochs to MA5 0.9 stays"] == "s0:>12 s1:>12"
     assert line["converged"] == "2/2 vs 0/2"
     assert line["exact one-sided p"] == pytest.approx(1 / 6, abs=1e-3)
+
+
+def test_compare_names_the_missing_replay_and_the_ones_present():
+    rows = _rows("pher-rank [fixed]", 0, [1.0] * 6) + _rows("her", 0, [0.0] * 6)
+    with pytest.raises(SystemExit, match=r"'pher-rank'.*'pher-rank \[fixed\]'"):
+        curves.compare_replays(rows, "her", "pher-rank")
