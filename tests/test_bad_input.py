@@ -62,7 +62,7 @@ def test_goal_outside_the_workspace(push):
 def test_a_failed_reset_leaves_the_env_usable(push):
     with pytest.raises(InvalidOptionError):
         push.reset(options={"goal": [9.0, 9.0, 9.0]})
-    obs, _ = push.reset(seed=1)
+    _obs, _ = push.reset(seed=1)
     push.step(np.zeros(4, np.float32))
 
 
@@ -71,7 +71,7 @@ def test_unstable_simulation_is_reported_not_continued(push):
     inner.data.qvel[:] = 1e12  # diverged velocities: MuJoCo warns and resets its data
     with pytest.raises(SimulationUnstableError, match="MuJoCo warned"):
         push.step(np.zeros(4, np.float32))
-    obs, _ = push.reset(seed=0)  # reset clears the warning
+    _obs, _ = push.reset(seed=0)  # reset clears the warning
     push.step(np.zeros(4, np.float32))
 
 

@@ -36,7 +36,7 @@ def test_spaces_and_dtypes(env_id):
     assert obs["observation"].shape == (n,) and obs["observation"].dtype == np.float64
     for key in ("achieved_goal", "desired_goal"):
         assert obs[key].shape == (3,) and obs[key].dtype == np.float64
-    obs, reward, terminated, truncated, info = env.step(env.action_space.sample())
+    obs, _reward, terminated, truncated, info = env.step(env.action_space.sample())
     assert terminated is False and truncated is False
     assert set(info) >= {"is_success"} and info["is_success"].dtype == np.float32
 
@@ -82,7 +82,7 @@ def test_vector_envs_step(mode):
     obs, _ = envs.reset(seed=0)
     assert obs["observation"].shape == (2, 25)
     for _ in range(3):
-        obs, reward, terminated, truncated, info = envs.step(envs.action_space.sample())
+        obs, reward, _terminated, _truncated, info = envs.step(envs.action_space.sample())
     assert reward.shape == (2,) and info["is_success"].shape == (2,)
     if mode == "sync":
         rewards = envs.call("compute_reward", obs["achieved_goal"], obs["desired_goal"], {})

@@ -36,7 +36,7 @@ def test_permutation_p_value_is_exact_on_a_hand_example():
 
 
 def test_no_converged_seed_gives_no_evidence():
-    stat, p = curves.logrank_permutation([(50, False)], [(50, False)])
+    _stat, p = curves.logrank_permutation([(50, False)], [(50, False)])
     assert p == 1.0
 
 

@@ -34,7 +34,7 @@ def make_task(task: str, reward_type: str) -> Task:
     """The task with ranges scaled to the S622's workspace (Fetch: 0.15 m ranges, lifts up to 0.45 m)."""
     if task == "reach":
         return ReachTask(reward_type=reward_type, target_range=0.10)
-    kwargs = dict(reward_type=reward_type, obj_range=0.10, target_range=0.10, min_distance=0.05)
+    kwargs = {"reward_type": reward_type, "obj_range": 0.10, "target_range": 0.10, "min_distance": 0.05}
     if task == "push":
         return PushTask(**kwargs)
     return PickAndPlaceTask(**kwargs, max_air_height=0.20)

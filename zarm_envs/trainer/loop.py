@@ -348,7 +348,8 @@ def train(cfg: TrainConfig, resume_payload: dict[str, Any] | None = None,
                                         SPS=f"{run.spec.horizon * acc['episodes'] / max(acc['rollout_s'] + acc['update_s'], 1e-9):.0f}")
                     if stop.requested or (stop_after_cycles is not None and cycles_this_call >= stop_after_cycles):
                         checkpoint.save(ckpt_path, checkpoint_payload(run))
-                        _say(bar, f"stopped at epoch {p.epoch} cycle {p.cycle}; checkpoint saved to {ckpt_path}")
+                        _say(bar, f"stopped after epoch {p.epoch} and {p.cycle} cycles of epoch {p.epoch + 1}; "
+                                  f"checkpoint saved to {ckpt_path}")
                         return RunResult(run_dir, p.history, interrupted=True, stopped_by_user=stop.requested)
                 row = finish_epoch(run, wall_clock)
                 checkpoint.save(ckpt_path, checkpoint_payload(run))
