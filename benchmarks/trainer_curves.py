@@ -30,6 +30,7 @@ from __future__ import annotations
 import argparse
 import csv
 import os
+import signal
 import sys
 import time
 from collections import defaultdict
@@ -286,6 +287,26 @@ def claim_folder(out: Path) -> None:
     lock.write_text(str(os.getpid()))
 
 
+class SigintBetweenEpochs:
+    """The driver's own SIGINT handler, active between two jobs' epochs: it only records the request.
+
+    ``train`` installs its own handler for the length of an epoch and restores this one afterwards. Without
+    it, a driver started in the background (``nohup ... &``, where SIGINT starts out ignored) dropped a
+    ``kill -INT`` that arrived between epochs.
+    """
+
+    def __init__(self) -> None:
+        self.requested = False
+
+    def _handle(self, signum, frame) -> None:
+        self.requested = True
+        print("\nCtrl-C: stopping before the next epoch", flush=True)
+
+    def install(self) -> SigintBetweenEpochs:
+        signal.signal(signal.SIGINT, self._handle)
+        return self
+
+
 def config_overrides(items: list[str]) -> dict:
     """`FIELD=VALUE` strings as TrainConfig keyword arguments, each value parsed as its field's type."""
     import dataclasses
@@ -367,11 +388,17 @@ def main() -> None:
     jobs = [(env, algo, replay, seed) for env in args.envs for algo in args.algos for seed in args.seeds
             for replay in args.replays]
     start = time.perf_counter()
+    between_epochs = SigintBetweenEpochs().install()
     for epoch in range(1, args.epochs + 1):
         for env, algo, replay, seed in jobs:
             run_dir = out / job_folder(env, algo, replay, seed)
             if len(job_rows(run_dir)) >= epoch:
                 continue
+            if between_epochs.requested:
+                print(f"Ctrl-C between epochs: stopped before epoch {epoch} of {env} {algo} {replay} seed {seed}; "
+                      "rerun the same command to resume", flush=True)
+                write_curves(out, jobs)
+                return
             if time.perf_counter() - start > args.time_budget_s:
                 print(f"time budget reached before epoch {epoch} of {env} {algo} {replay} seed {seed}", flush=True)
                 write_curves(out, jobs)

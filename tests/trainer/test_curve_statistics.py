@@ -54,3 +54,35 @@ def test_compare_names_the_missing_replay_and_the_ones_present():
     rows = _rows("pher-rank [fixed]", 0, [1.0] * 6) + _rows("her", 0, [0.0] * 6)
     with pytest.raises(SystemExit, match=r"'pher-rank'.*'pher-rank \[fixed\]'"):
         curves.compare_replays(rows, "her", "pher-rank")
+
+
+def test_sigint_between_two_epochs_stops_the_driver_before_the_next_one(tmp_path, monkeypatch):
+    """A SIGINT that lands outside train() (its own handler is off then) still stops the driver cleanly."""
+    import os
+    import signal
+    import sys
+    import types
+
+    from zarm_envs.trainer import loop
+
+    trained = []
+
+    def fake_train(cfg, resume_payload=None, stop_after_epochs=None):
+        run_dir = Path(cfg.run_dir)
+        run_dir.mkdir(parents=True, exist_ok=True)
+        (run_dir / "progress.csv").write_text("epoch,test_success\n1,0.5\n")
+        trained.append(cfg.seed)
+        os.kill(os.getpid(), signal.SIGINT)  # arrives after this job's epoch, before the next job's
+        return types.SimpleNamespace(stopped_by_user=False)
+
+    monkeypatch.setattr(loop, "train", fake_train)
+    monkeypatch.setattr(sys, "argv", ["trainer_curves.py", "--envs", "zarm_envs/FetchReach-v0", "--algos", "ddpg",
+                                      "--replays", "her", "--seeds", "0", "1", "--epochs", "3",
+                                      "--out", str(tmp_path)])
+    previous = signal.getsignal(signal.SIGINT)
+    try:
+        curves.main()
+    finally:
+        signal.signal(signal.SIGINT, previous)
+    assert trained == [0]
+    assert (tmp_path / "curves.csv").read_text().count("\n") == 2  # header + seed 0's epoch 1
