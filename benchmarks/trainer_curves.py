@@ -39,31 +39,22 @@ from pathlib import Path
 os.environ.setdefault("MUJOCO_GL", "egl")
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))  # this checkout's zarm_envs, not an installed one
 
+from zarm_envs.trainer.convergence import epoch_reached_and_held, moving_average
+from zarm_envs.trainer.convergence import first_at_least as first_epoch_at_least
+
 THRESHOLDS = (0.9, 0.95)
 SMOOTH = 5
 
 
 def epochs_to(curve: list[float], threshold: float, smooth: int) -> int | None:
     """First 1-based epoch whose trailing moving average is >= threshold and stays so; None if never."""
-    if smooth > 1:
-        curve = moving_average(curve, smooth)
-    first = None
-    for i, value in enumerate(curve):
-        if value >= threshold:
-            first = i + 1 if first is None else first
-        else:
-            first = None
-    return first
-
-
-def moving_average(curve: list[float], smooth: int) -> list[float]:
-    """Trailing moving average over up to `smooth` epochs (fewer at the start)."""
-    return [sum(curve[max(0, i - smooth + 1): i + 1]) / (i + 1 - max(0, i - smooth + 1)) for i in range(len(curve))]
+    return epoch_reached_and_held(curve, threshold, smooth)
 
 
 def first_at_least(curve: list[float], threshold: float) -> int | str:
     """First 1-based epoch with a value >= threshold ("-" if none)."""
-    return next((i + 1 for i, v in enumerate(curve) if v >= threshold), "-")
+    first = first_epoch_at_least(curve, threshold)
+    return "-" if first is None else first
 
 
 def summarize_seeds(rows: list[dict], last: int = 10) -> list[dict]:

@@ -1,7 +1,7 @@
 """Wall clock: seconds per epoch of zarm-train, and throughput against stable-baselines3 + HerReplayBuffer.
 
 Both sides: the same env, 3 x 256 MLPs, batch 256, one gradient step per env step (2,500 env steps and about
-2,500 updates), HER 'future' with k = 4, one torch thread, CPU. SB3 runs in its own virtual environment
+2,500 updates), HER 'future' with k = 4, CPU, one torch thread (`--threads N`: N on both sides). SB3 runs in its own virtual environment
 (never installed into the project's): create it once with
 
     python3 -m venv /tmp/sb3-venv && /tmp/sb3-venv/bin/pip install "torch==2.13.0" stable-baselines3 \\
@@ -36,7 +36,7 @@ os.environ.setdefault("MUJOCO_GL", "egl")
 SB3_SCRIPT = r"""
 import json, sys, time
 import torch
-torch.set_num_threads(1)
+torch.set_num_threads(int(sys.argv[4]))
 import gymnasium as gym
 import zarm_envs
 from stable_baselines3 import SAC, TD3, HerReplayBuffer
@@ -60,13 +60,14 @@ print(json.dumps({"wall_s": wall, "env_steps": steps, "updates": steps - 50}))
 """
 
 
-def ours(algo: str, env_id: str, updates_per_cycle: int, n_test: int, run_dir: str, precision: str = "fp32") -> dict:
+def ours(algo: str, env_id: str, updates_per_cycle: int, n_test: int, run_dir: str, precision: str = "fp32",
+         threads: int = 1) -> dict:
     from zarm_envs.trainer import TrainConfig
     from zarm_envs.trainer.loop import train
 
     cfg = TrainConfig(env=env_id, algo=algo, replay="her", seed=0, epochs=1, updates_per_cycle=updates_per_cycle,
                       n_test_episodes=n_test, run_dir=run_dir, tensorboard=False, progress_bar=False,
-                      torch_threads=1, precision=precision)
+                      torch_threads=threads, precision=precision)
     t0 = time.perf_counter()
     with contextlib.redirect_stdout(io.StringIO()):
         row = train(cfg).history[-1]
@@ -74,11 +75,20 @@ def ours(algo: str, env_id: str, updates_per_cycle: int, n_test: int, run_dir: s
             "updates": row["updates"], "rollout_s": row["rollout_s"], "update_s": row["update_s"]}
 
 
-def sb3(python: str, algo: str, env_id: str, steps: int) -> dict:
-    env = {**os.environ, "PYTHONPATH": str(ROOT), "OMP_NUM_THREADS": "1"}
-    out = subprocess.run([python, "-c", SB3_SCRIPT, algo, env_id, str(steps)], env=env, capture_output=True,
+def sb3(python: str, algo: str, env_id: str, steps: int, threads: int = 1) -> dict:
+    env = {**os.environ, "PYTHONPATH": str(ROOT), "OMP_NUM_THREADS": str(threads)}
+    out = subprocess.run([python, "-c", SB3_SCRIPT, algo, env_id, str(steps), str(threads)], env=env, capture_output=True,
                          text=True, check=True)
     return json.loads(out.stdout.strip().splitlines()[-1])
+
+
+def cpu_model() -> str:
+    """The CPU's model name (machines differ by 2x and more: report it with every timing)."""
+    with contextlib.suppress(OSError):
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                return line.split(":", 1)[1].strip()
+    return "unknown"
 
 
 def main() -> None:
@@ -90,25 +100,27 @@ def main() -> None:
     parser.add_argument("--default-epochs", action="store_true", help="also time our default epoch (40 updates/cycle)")
     parser.add_argument("--precisions", nargs="+", default=["fp32"], choices=["fp32", "bf16"],
                         help="our update precisions to time (each against the same SB3 run)")
+    parser.add_argument("--threads", type=int, default=1, help="torch threads, the same on both sides")
     args = parser.parse_args()
     import torch
 
-    torch.set_num_threads(1)
-    print(f"env {args.env}; 2,500 env steps; 3x256 MLPs; batch 256; 1 torch thread; load {os.getloadavg()}")
+    torch.set_num_threads(args.threads)
+    print(f"env {args.env}; 2,500 env steps; 3x256 MLPs; batch 256; {args.threads} torch thread(s); "
+          f"CPU {cpu_model()}; load {os.getloadavg()}")
     print("| algo | side | updates | wall [s] | env steps/s (with updates) | ours / SB3 |")
     print("|---|---|---|---|---|---|")
     with tempfile.TemporaryDirectory() as tmp:
         for algo in args.algos:
             lines, rates = [], []
             for precision in args.precisions:
-                mine = ours(algo, args.env, 50, 0, f"{tmp}/{algo}-{precision}-matched", precision)
+                mine = ours(algo, args.env, 50, 0, f"{tmp}/{algo}-{precision}-matched", precision, args.threads)
                 rates.append(mine["env_steps"] / mine["epoch_s"])
                 lines.append(f"| {algo} | zarm-train (her, 50 updates per 50-step episode, {precision}) | "
                              f"{mine['updates']} | {mine['epoch_s']:.1f} | {rates[-1]:.1f} |")
             if args.skip_sb3:
                 print("\n".join(line + " - |" for line in lines))
             else:
-                theirs = sb3(args.sb3_python, algo, args.env, 2500)
+                theirs = sb3(args.sb3_python, algo, args.env, 2500, args.threads)
                 theirs_rate = theirs["env_steps"] / theirs["wall_s"]
                 for line, rate in zip(lines, rates):
                     print(line + f" {rate / theirs_rate:.2f}x |")
@@ -119,7 +131,7 @@ def main() -> None:
             print("\n| algo | our default epoch (2,500 steps, 2,000 updates, 10 test episodes) [s] | rollout [s] | updates [s] |")
             print("|---|---|---|---|")
             for algo in ("ddpg", "td3", "sac"):
-                mine = ours(algo, args.env, 40, 10, f"{tmp}/{algo}-default")
+                mine = ours(algo, args.env, 40, 10, f"{tmp}/{algo}-default", threads=args.threads)
                 print(f"| {algo} | {mine['epoch_s']:.1f} | {mine['rollout_s']:.1f} | {mine['update_s']:.1f} |")
                 sys.stdout.flush()
 

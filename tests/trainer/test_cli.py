@@ -42,11 +42,12 @@ def test_train_writes_csv_curve_tensorboard_and_checkpoint_then_resumes_and_eval
     out = run(train_cmd("--resume", str(tmp_path), "--epochs", "2", "--no-progress-bar"))
     assert out.returncode == 0, out.stderr
     assert "resuming" in out.stdout
+    assert "epoch 2: test success" in out.stdout and "MA5" in out.stdout  # the convergence readout
     with open(tmp_path / "progress.csv") as f:
         rows = list(csv.DictReader(f))
     assert [r["epoch"] for r in rows] == ["1", "2"]
     assert [r["env_steps"] for r in rows] == ["100", "200"]
-    for key in ("updates", "wall_s", "test_success", "SPS", "losses/qf1_loss"):
+    for key in ("updates", "wall_s", "test_success", "test_success_ma5", "SPS", "losses/qf1_loss"):
         assert key in rows[0]
     gif = tmp_path / "episodes.gif"
     out = run(eval_cmd(str(tmp_path / "checkpoint.pt"), "--episodes", "3", "--gif", str(gif), "--gif-episodes", "1"))
@@ -76,6 +77,7 @@ def test_ctrl_c_saves_a_checkpoint_and_exits_130(tmp_path):
     (["--precision", "fp16"], "unknown precision 'fp16'; choose one of fp32, bf16"),
     (["--env", "no_such_module:Foo-v0"], "cannot import module 'no_such_module'"),
     (["--resume", "/nonexistent/run"], "no checkpoint at"),
+    (["--converge-success", "1.5"], "converge_success must lie in (0, 1], got 1.5"),
 ])
 def test_bad_arguments_name_the_value(tmp_path, args, message):
     out = run(train_cmd(*SMALL, "--epochs", "1", "--run-dir", str(tmp_path), *args))

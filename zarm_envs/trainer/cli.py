@@ -32,8 +32,8 @@ def _train_parser() -> argparse.ArgumentParser:
             parser.add_argument(flag, type=type(default), **kwargs)
     parser.add_argument("--resume", metavar="RUN_DIR_OR_CHECKPOINT", default=None,
                         help="continue a run from its checkpoint (the stored config is used; only --epochs, "
-                             "--device, --torch-threads, --precision, --progress-bar, --tensorboard, --run-dir "
-                             "may be given)")
+                             "--device, --torch-threads, --precision, --progress-bar, --tensorboard, --run-dir, "
+                             "--converge-success, --converge-window may be given)")
     parser.add_argument("--overwrite", action="store_true",
                         help="start a fresh run even if --run-dir already holds a checkpoint (it is replaced)")
     parser.formatter_class = argparse.RawDescriptionHelpFormatter
@@ -47,7 +47,7 @@ def train_main(argv: list[str] | None = None) -> int:
     overwrite = args.pop("overwrite")
     if "hidden" in args:
         args["hidden"] = tuple(args["hidden"])
-    from zarm_envs.trainer.loop import config_for_resume, train
+    from zarm_envs.trainer.loop import config_for_resume, convergence_line, train
 
     try:
         if resume is not None:
@@ -66,9 +66,10 @@ def train_main(argv: list[str] | None = None) -> int:
         print(f"zarm-train: error: {exc}", file=sys.stderr)
         return 2
     last = result.history[-1] if result.history else {}
+    readout = convergence_line(cfg, result.history)
     print(f"run folder: {result.run_dir} (progress.csv, curve.png, checkpoint.pt"
           f"{', tb/' if cfg.tensorboard else ''}); epochs done: {len(result.history)}; "
-          f"last test success: {last.get('test_success', float('nan')):.2f}")
+          f"last test success: {last.get('test_success', float('nan')):.2f}{f' ({readout})' if readout else ''}")
     return 130 if result.interrupted else 0
 
 

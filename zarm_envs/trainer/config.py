@@ -95,6 +95,11 @@ class TrainConfig:
     """Stop early once the test success has been >= this for stop_patience consecutive epochs (0 = never)."""
     stop_patience: int = 2
     """Consecutive epochs at >= stop_success before stopping early."""
+    converge_success: float = 0.9
+    """Convergence readout (epoch messages, progress.csv, curve.png): the level the moving average of the test
+    success must reach and hold. Reporting only: it never stops a run (that is stop_success)."""
+    converge_window: int = 5
+    """Epochs in the trailing moving average of the convergence readout."""
     device: str = "cpu"
     """torch device: cpu, cuda or cuda:N."""
     torch_threads: int = 1
@@ -134,7 +139,7 @@ class TrainConfig:
         if self.her_strategy not in GOAL_STRATEGIES:
             raise ConfigError(f"unknown her_strategy {self.her_strategy!r}; choose one of {', '.join(GOAL_STRATEGIES)}")
         positive = ("epochs", "cycles_per_epoch", "episodes_per_cycle", "batch_size", "buffer_size",
-                    "td3_policy_delay", "rank_sort_every", "torch_threads", "stop_patience")
+                    "td3_policy_delay", "rank_sort_every", "torch_threads", "stop_patience", "converge_window")
         for name in positive:
             if getattr(self, name) < 1:
                 raise ConfigError(f"{name} must be >= 1, got {getattr(self, name)}")
@@ -145,6 +150,8 @@ class TrainConfig:
             raise ConfigError(f"gamma must lie in (0, 1), got {self.gamma}")
         if not 0 <= self.polyak < 1:
             raise ConfigError(f"polyak must lie in [0, 1), got {self.polyak}")
+        if not 0 < self.converge_success <= 1:
+            raise ConfigError(f"converge_success must lie in (0, 1], got {self.converge_success}")
         if not 0 <= self.beta0 <= 1:
             raise ConfigError(f"beta0 must lie in [0, 1], got {self.beta0}")
         if self.random_eps > 1:

@@ -3,9 +3,12 @@
 from __future__ import annotations
 
 import csv
+import math
 import os
 from pathlib import Path
 from typing import Any
+
+from zarm_envs.trainer.convergence import convergence_report, moving_average
 
 
 class RunLogger:
@@ -14,10 +17,16 @@ class RunLogger:
     Args:
         run_dir: Output folder.
         tensorboard: Also write TensorBoard event files to run_dir/tb.
+        converge_success: The curve marks where the moving average of the test success reached this level
+            and has held it since.
+        converge_window: Epochs in that moving average.
     """
 
-    def __init__(self, run_dir: str | Path, tensorboard: bool = True) -> None:
+    def __init__(self, run_dir: str | Path, tensorboard: bool = True, converge_success: float = 0.9,
+                 converge_window: int = 5) -> None:
         self.run_dir = Path(run_dir)
+        self.converge_success = converge_success
+        self.converge_window = converge_window
         self.run_dir.mkdir(parents=True, exist_ok=True)
         self.writer = None
         if tensorboard:
@@ -50,7 +59,8 @@ class RunLogger:
         os.replace(tmp, path)
 
     def write_curve(self, history: list[dict[str, Any]], title: str) -> None:
-        """curve.png: test and train success per epoch, env steps on the top axis."""
+        """curve.png: test success, its moving average and where that reached the convergence level and has
+        held it since, train success; env steps on the top axis."""
         if not history:
             return
         import matplotlib
@@ -60,15 +70,25 @@ class RunLogger:
         import matplotlib.ticker
 
         epochs = [row["epoch"] for row in history]
+        test = [row["test_success"] for row in history]
         fig, ax = plt.subplots(figsize=(6, 3.6), dpi=110)
-        ax.plot(epochs, [row["test_success"] for row in history], "o-", label="test (deterministic)")
-        ax.plot(epochs, [row["train_success"] for row in history], ".--", alpha=0.6, label="train (exploring)")
+        ax.plot(epochs, test, "o-", markersize=3, alpha=0.7, label="test (deterministic)")
+        ax.plot(epochs, [row["train_success"] for row in history], ".--", alpha=0.5, label="train (exploring)")
+        if not any(math.isnan(value) for value in test):  # the run has test episodes
+            report = convergence_report(test, self.converge_success, self.converge_window)
+            ax.plot(epochs, moving_average(test, self.converge_window), "-", linewidth=2,
+                    label=f"test, MA{self.converge_window}")
+            ax.axhline(self.converge_success, color="grey", linestyle=":", linewidth=1)
+            if report.held_since is not None:
+                ax.axvline(epochs[report.held_since - 1], color="black", linestyle="--", linewidth=1,
+                           label=f"MA{self.converge_window} >= {self.converge_success:g} since epoch "
+                                 f"{epochs[report.held_since - 1]}")
         ax.set_xlabel("epoch")
         ax.xaxis.set_major_locator(matplotlib.ticker.MaxNLocator(integer=True))
         ax.set_ylabel("success rate")
         ax.set_ylim(-0.03, 1.03)
         ax.grid(alpha=0.3)
-        ax.legend(loc="lower right")
+        ax.legend(loc="best", fontsize=8)
         steps_per_epoch = history[-1]["env_steps"] / max(1, history[-1]["epoch"])
         top = ax.secondary_xaxis("top", functions=(lambda e: e * steps_per_epoch / 1e3,
                                                    lambda s: s * 1e3 / steps_per_epoch))

@@ -24,6 +24,7 @@ import torch
 from zarm_envs.trainer import checkpoint
 from zarm_envs.trainer.agents import Agent, make_agent
 from zarm_envs.trainer.config import TrainConfig, config_from_dict
+from zarm_envs.trainer.convergence import convergence_report, moving_average
 from zarm_envs.trainer.envs import EnvSpec, describe, make_env, reward_fn, seed_for
 from zarm_envs.trainer.errors import ConfigError, TrainerError
 from zarm_envs.trainer.logging import RunLogger
@@ -237,11 +238,21 @@ def finish_epoch(run: Run, wall_clock) -> dict[str, Any]:
     for key, value in acc.items():
         if key.startswith("losses/"):
             row[key] = value / n_up
+    curve = [r["test_success"] for r in p.history] + [test_success]
+    row[f"test_success_ma{cfg.converge_window}"] = round(moving_average(curve, cfg.converge_window)[-1], 4)
     p.epoch += 1
     p.cycle = 0
     p.epoch_acc = {}
     p.history.append(row)
     return row
+
+
+def convergence_line(cfg: TrainConfig, history: list[dict[str, Any]]) -> str:
+    """The epoch message's convergence readout, e.g. 'MA5 0.93, >= 0.9 since epoch 12' ('' without tests)."""
+    curve = [row["test_success"] for row in history]
+    if cfg.n_test_episodes == 0 or not curve:
+        return ""
+    return convergence_report(curve, cfg.converge_success, cfg.converge_window).describe()
 
 
 # --- checkpoints ----------------------------------------------------------------------------------------
@@ -278,7 +289,8 @@ def restore(run: Run, payload: dict[str, Any]) -> None:
     random.setstate(payload["python_rng"])
 
 
-RESUME_OVERRIDABLE = ("epochs", "device", "torch_threads", "precision", "progress_bar", "tensorboard", "run_dir")
+RESUME_OVERRIDABLE = ("epochs", "device", "torch_threads", "precision", "progress_bar", "tensorboard", "run_dir",
+                      "converge_success", "converge_window")
 
 
 def config_for_resume(path: str | Path, overrides: dict[str, Any] | None = None) -> tuple[TrainConfig, dict[str, Any]]:
@@ -320,7 +332,8 @@ def train(cfg: TrainConfig, resume_payload: dict[str, Any] | None = None,
         restore(run, resume_payload)
     run_dir = Path(cfg.run_dir or cfg.default_run_dir())
     ckpt_path = run_dir / checkpoint.CHECKPOINT_NAME
-    logger = RunLogger(run_dir, tensorboard=cfg.tensorboard)
+    logger = RunLogger(run_dir, tensorboard=cfg.tensorboard, converge_success=cfg.converge_success,
+                       converge_window=cfg.converge_window)
     title = f"{cfg.env} {cfg.algo} {cfg.replay} seed {cfg.seed}"
     p = run.progress
     stop = _StopFlag()
@@ -354,7 +367,9 @@ def train(cfg: TrainConfig, resume_payload: dict[str, Any] | None = None,
                 row = finish_epoch(run, wall_clock)
                 checkpoint.save(ckpt_path, checkpoint_payload(run))
                 logger.log_epoch(p.history, title)
-                _say(bar, f"epoch {row['epoch']}: test success {row['test_success']:.2f}, "
+                readout = convergence_line(cfg, p.history)
+                _say(bar, f"epoch {row['epoch']}: test success {row['test_success']:.2f}"
+                          f"{f' ({readout})' if readout else ''}, "
                           f"{row['env_steps']} env steps, {row['updates']} updates, {row['epoch_s']:.1f} s")
                 if converged(cfg, p.history):
                     _say(bar, f"test success >= {cfg.stop_success} for {cfg.stop_patience} epochs: stopping")
