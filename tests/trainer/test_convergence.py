@@ -2,8 +2,7 @@
 
 import pytest
 
-from zarm_envs.trainer.convergence import (convergence_report, epoch_reached_and_held, first_at_least,
-                                           moving_average)
+from zarm_envs.trainer.convergence import convergence_report, epoch_reached_and_held, first_at_least, moving_average
 
 
 def test_moving_average_is_trailing_and_uses_fewer_epochs_at_the_start():
