@@ -132,6 +132,7 @@ def rollout(run: Run, env: Any, seed: int, explore: bool) -> tuple[dict[str, np.
     """One full episode; returns its arrays (obs, ag with T + 1 rows; g, actions with T) and final success."""
     T = run.spec.horizon
     obs, _ = env.reset(seed=seed)
+    _check_finite(obs, seed, 0)
     o, ag, g, actions = [obs["observation"]], [obs["achieved_goal"]], [], []
     info: dict[str, Any] = {}
     for t in range(T):
@@ -139,6 +140,7 @@ def rollout(run: Run, env: Any, seed: int, explore: bool) -> tuple[dict[str, np.
         action = run.agent.act(x, explore, run.rng)[0].astype(np.float32)
         g.append(obs["desired_goal"])
         obs, _, terminated, truncated, info = env.step(action)
+        _check_finite(obs, seed, t + 1)
         o.append(obs["observation"])
         ag.append(obs["achieved_goal"])
         actions.append(action)
@@ -146,6 +148,14 @@ def rollout(run: Run, env: Any, seed: int, explore: bool) -> tuple[dict[str, np.
             raise TrainerError(f"episode ended at step {t + 1} of {T}; the trainer needs fixed-length episodes")
     episode = {"obs": np.array(o), "ag": np.array(ag), "g": np.array(g), "actions": np.array(actions)}
     return episode, float(info.get("is_success", 0.0))
+
+
+def _check_finite(obs: dict[str, np.ndarray], seed: int, step: int) -> None:
+    """An env that returns NaN or inf (e.g. a physics blow-up) stops the run before it reaches the buffer."""
+    for key in ("observation", "achieved_goal", "desired_goal"):
+        if not np.all(np.isfinite(obs[key])):
+            raise TrainerError(f"the env returned a non-finite {key} at step {step} of the episode reset with seed "
+                               f"{seed}: {np.asarray(obs[key]).tolist()}; nothing of this episode was stored")
 
 
 def evaluate(run: Run, env: Any, n_episodes: int, first_seed_index: int, stream: int = TEST_STREAM) -> float:
@@ -170,6 +180,11 @@ def train_step(run: Run) -> dict[str, float]:
             next_x=agent.tensor(run.inputs(batch.next_obs, batch.goal)),
             weight=agent.tensor(weights),
         )
+    if not np.all(np.isfinite(td_abs)):
+        p = run.progress
+        raise TrainerError(f"the critic diverged: non-finite TD error at update {p.updates + 1} (epoch {p.epoch + 1}, "
+                           f"cycle {p.cycle + 1}); the last checkpoint, if any, is untouched. Try a lower "
+                           f"--lr-critic (now {cfg.lr_critic}) or check the env's rewards")
     run.prioritizer.update(batch.indices, td_abs)
     return metrics
 
