@@ -9,11 +9,13 @@ import time
 from pathlib import Path
 
 import pytest
+import torch
 
 from zarm_envs.trainer import TrainConfig
 from zarm_envs.trainer.config import field_docs
 
 ROOT = Path(__file__).resolve().parents[2]
+_HAS_CUDA = torch.cuda.is_available()
 SMALL = ["--env", "zarm_envs/FetchReach-v0", "--cycles-per-epoch", "2", "--updates-per-cycle", "5",
          "--batch-size", "32", "--hidden", "32", "32", "--buffer-size", "2000", "--n-test-episodes", "2",
          "--no-progress-bar"]
@@ -78,6 +80,8 @@ def test_ctrl_c_saves_a_checkpoint_and_exits_130(tmp_path):
     (["--env", "no_such_module:Foo-v0"], "cannot import module 'no_such_module'"),
     (["--resume", "/nonexistent/run"], "no checkpoint at"),
     (["--converge-success", "1.5"], "converge_success must lie in (0, 1], got 1.5"),
+    pytest.param(["--device", "cuda"], "device 'cuda' requested but torch sees no CUDA device",
+                 marks=pytest.mark.skipif(_HAS_CUDA, reason="this machine has a CUDA device")),
 ])
 def test_bad_arguments_name_the_value(tmp_path, args, message):
     out = run(train_cmd(*SMALL, "--epochs", "1", "--run-dir", str(tmp_path), *args))
