@@ -23,7 +23,7 @@ def epoch_reached_and_held(curve: Sequence[float], threshold: float, window: int
     """First 1-based epoch whose trailing ``window``-epoch average is >= ``threshold`` and stays so up to the
     last epoch of ``curve``; None if the average is below it at the last epoch (or the curve is empty)."""
     first = None
-    for i, value in enumerate(moving_average(curve, window) if window > 1 else list(curve)):
+    for i, value in enumerate(moving_average(curve, window)):
         if value >= threshold:
             first = i + 1 if first is None else first
         else:
