@@ -39,21 +39,11 @@ def push_start_inside_box(cube_xy: np.ndarray, goal_xy: np.ndarray) -> bool:
 
 
 def checkpoint_policy(run_dir: str):
-    """A deterministic policy obs -> action from a zarm-train checkpoint."""
-    from zarm_envs.trainer import checkpoint
-    from zarm_envs.trainer.config import config_from_dict
-    from zarm_envs.trainer.loop import build_run, restore
+    """A deterministic policy obs -> action from a zarm-train checkpoint, and its label."""
+    from zarm_envs.trainer.policy import load_policy
 
-    payload = checkpoint.load(run_dir)
-    cfg = config_from_dict(dict(payload["config"], tensorboard=False, progress_bar=False))
-    run = build_run(cfg)
-    restore(run, payload)
-
-    def act(obs: dict[str, np.ndarray]) -> np.ndarray:
-        x = run.inputs(obs["observation"][None], obs["desired_goal"][None])
-        return run.agent.act(x, False, run.rng)[0].astype(np.float32)
-
-    return act, f"{cfg.algo} {cfg.replay} s{cfg.seed}, epoch {payload['progress']['epoch']}"
+    policy = load_policy(run_dir)
+    return policy, policy.label
 
 
 def episode_classes(episodes: int) -> tuple[np.ndarray, np.ndarray]:

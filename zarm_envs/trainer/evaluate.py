@@ -2,16 +2,16 @@
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 from typing import Any
 
+import gymnasium as gym
 import numpy as np
 
-from zarm_envs.trainer import checkpoint
-from zarm_envs.trainer.config import config_from_dict
 from zarm_envs.trainer.envs import make_env, seed_for
 from zarm_envs.trainer.errors import ConfigError
-from zarm_envs.trainer.loop import build_run, restore
+from zarm_envs.trainer.policy import Policy, load_policy
 
 EVAL_STREAM = 2
 
@@ -36,24 +36,28 @@ def evaluate_checkpoint(path: str | Path, episodes: int = 50, seed: int = 12345,
     """
     if episodes < 1:
         raise ConfigError(f"episodes must be >= 1, got {episodes}")
-    payload = checkpoint.load(path)
-    values = dict(payload["config"], device=device, tensorboard=False, progress_bar=False)
-    values["env_kwargs"] = {**values.get("env_kwargs", {}), **(env_kwargs or {})}
-    cfg = config_from_dict(values)
-    run = build_run(cfg)
-    restore(run, payload)
-    from zarm_envs.trainer.loop import rollout
-
-    successes = []
-    for i in range(episodes):
-        _, success = rollout(run, run.test_env, seed_for(seed, EVAL_STREAM, i), explore=False)
-        successes.append(success)
+    policy = load_policy(path, device)
+    kwargs = {**policy.env_kwargs, **(env_kwargs or {})}
+    env = make_env(policy.env_id, **kwargs)
+    successes = [run_episode(policy, env, seed_for(seed, EVAL_STREAM, i))[0] for i in range(episodes)]
+    env.close()
     if gif:
-        _write_gif(run, cfg.env, cfg.env_kwargs, gif, gif_episodes, seed, camera)
+        _write_gif(policy, kwargs, gif, gif_episodes, seed, camera)
     return float(np.mean(successes)), episodes
 
 
-def _write_gif(run, env_id: str, env_kwargs: dict[str, Any], path: str, n: int, seed: int,
+def run_episode(policy: Policy, env: gym.Env, seed: int, render: bool = False) -> tuple[float, list[np.ndarray]]:
+    """One deterministic episode of the policy's horizon; its final ``is_success`` and, if asked, its frames."""
+    obs, info = env.reset(seed=seed)
+    frames = [env.render()] if render else []
+    for _ in range(policy.spec.horizon):
+        obs, _, _, _, info = env.step(policy(obs))
+        if render:
+            frames.append(env.render())
+    return float(info.get("is_success", 0.0)), frames
+
+
+def _write_gif(policy: Policy, env_kwargs: dict[str, Any], path: str, n: int, seed: int,
                camera: str | None) -> None:
     try:
         from PIL import Image
@@ -62,16 +66,12 @@ def _write_gif(run, env_id: str, env_kwargs: dict[str, Any], path: str, n: int, 
     kwargs = {**env_kwargs, "render_mode": "rgb_array"}
     if camera:
         kwargs["camera_name"] = camera
-    env = make_env(env_id, **kwargs)
-    frames = []
-    for i in range(n):
-        obs, _ = env.reset(seed=seed_for(seed, EVAL_STREAM, i))
-        frames.append(env.render())
-        for _ in range(run.spec.horizon):
-            x = run.inputs(obs["observation"][None], obs["desired_goal"][None])
-            obs, *_ = env.step(run.agent.act(x, False, run.rng)[0].astype(np.float32))
-            frames.append(env.render())
+    env = make_env(policy.env_id, **kwargs)
+    frames = [frame for i in range(n) for frame in run_episode(policy, env, seed_for(seed, EVAL_STREAM, i), True)[1]]
     env.close()
     images = [Image.fromarray(f) for f in frames]
-    Path(path).parent.mkdir(parents=True, exist_ok=True)
-    images[0].save(path, save_all=True, append_images=images[1:], duration=40, loop=0)
+    target = Path(path)
+    target.parent.mkdir(parents=True, exist_ok=True)
+    tmp = target.with_name(target.name + ".tmp")
+    images[0].save(tmp, format="GIF", save_all=True, append_images=images[1:], duration=40, loop=0)
+    os.replace(tmp, target)  # a crash leaves no half-written GIF
