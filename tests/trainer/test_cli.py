@@ -119,8 +119,11 @@ def test_a_fresh_run_never_replaces_an_existing_checkpoint(tmp_path):
     second = run(train_cmd(*SMALL, "--epochs", "1", "--run-dir", str(run_dir)))
     assert second.returncode == 2 and "already holds a checkpoint" in second.stderr and "--resume" in second.stderr
     assert (run_dir / "checkpoint.pt").read_bytes() == before
+    old_events = set((run_dir / "tb").iterdir())
     third = run(train_cmd(*SMALL, "--epochs", "1", "--run-dir", str(run_dir), "--overwrite"))
     assert third.returncode == 0, third.stderr
+    new_events = set((run_dir / "tb").iterdir())
+    assert new_events and not new_events & old_events  # TensorBoard shows only the new run
 
 
 def test_env_kwargs_reach_the_envs_are_stored_and_are_fixed_on_resume_but_zarm_eval_may_override_them(tmp_path):

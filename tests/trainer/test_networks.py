@@ -38,3 +38,23 @@ def test_bf16_autocast_keeps_the_output_layer_and_gradients_in_fp32():
     assert (out - reference).abs().max() < 0.01 * reference.abs().max()
     out.square().mean().backward()
     assert all(p.grad is not None and p.grad.dtype == torch.float32 for p in net.parameters())
+
+
+
+def test_sac_log_probability_is_the_density_of_the_scaled_squashed_action():
+    from torch.distributions import AffineTransform, Normal, TanhTransform, TransformedDistribution
+
+    from zarm_envs.trainer.networks import LOG_STD_MAX, LOG_STD_MIN, GaussianActor
+
+    for max_action in (1.0, 2.5):
+        torch.manual_seed(0)
+        actor = GaussianActor(6, 3, (32,), max_action)
+        x = torch.randn(64, 6)
+        action, log_prob = actor(x)
+        mean, log_std = actor.net(x).chunk(2, dim=-1)
+        log_std = LOG_STD_MIN + 0.5 * (LOG_STD_MAX - LOG_STD_MIN) * (torch.tanh(log_std) + 1)
+        dist = TransformedDistribution(Normal(mean, log_std.exp()),
+                                       [TanhTransform(), AffineTransform(0.0, max_action)])
+        keep = (action.abs() < 0.99 * max_action).all(-1)  # atanh is ill-conditioned at the bounds
+        assert keep.sum() > 32
+        torch.testing.assert_close(log_prob[keep], dist.log_prob(action).sum(-1)[keep], rtol=1e-4, atol=1e-3)

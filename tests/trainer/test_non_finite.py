@@ -56,3 +56,29 @@ def test_a_diverged_critic_stops_with_a_clear_error_and_keeps_the_last_checkpoin
     with pytest.raises(TrainerError, match=r"critic diverged: non-finite TD error at update 401 \(epoch 2, cycle 1\)"):
         train(cfg, resume_payload=payload)
     assert checkpoint.read_bytes() == saved
+
+
+class UnstableAtStep(NanObservationAtStep):
+    """FetchReach whose physics 'blows up' at one step: the env raises, as the zarm envs do on a MuJoCo warning."""
+
+    def step(self, action):
+        if self.t + 1 == self.bad_step:
+            from zarm_envs.errors import SimulationUnstableError
+
+            raise SimulationUnstableError("MuJoCo warning: bad accelerations (a test stand-in)")
+        return super().step(action)
+
+
+gym.register("UnstableAtStep3-v0", entry_point=UnstableAtStep, max_episode_steps=50)
+
+
+def test_zarm_train_reports_an_env_error_as_an_error_not_a_traceback(tmp_path, capsys):
+    from zarm_envs.trainer.cli import train_main
+
+    status = train_main(["--env", "UnstableAtStep3-v0", "--epochs", "1", "--cycles-per-epoch", "1",
+                         "--hidden", "16", "--buffer-size", "1000", "--no-progress-bar", "--no-tensorboard",
+                         "--run-dir", str(tmp_path)])
+    err = capsys.readouterr().err
+    assert status == 2
+    assert "the env failed: SimulationUnstableError: MuJoCo warning: bad accelerations" in err
+    assert not (tmp_path / "checkpoint.pt").exists()

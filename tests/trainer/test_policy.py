@@ -62,3 +62,14 @@ def test_a_checkpoint_that_does_not_fit_its_env_is_refused(trained, tmp_path):
     checkpoint.save(tmp_path / "checkpoint.pt", payload)
     with pytest.raises(ConfigError, match="does not fit env 'zarm_envs/FetchPush-v0'"):
         load_policy(tmp_path)
+
+
+def test_evaluation_refuses_an_empty_gif_and_a_missing_cuda_device(trained, tmp_path):
+    with pytest.raises(ConfigError, match="gif_episodes must be >= 1 to write a GIF, got 0"):
+        evaluate_checkpoint(trained, episodes=1, gif=str(tmp_path / "x.gif"), gif_episodes=0)
+    assert not (tmp_path / "x.gif").exists()
+    import torch
+
+    if not torch.cuda.is_available():
+        with pytest.raises(ConfigError, match="device 'cuda' requested but torch sees no CUDA device"):
+            load_policy(trained, device="cuda")

@@ -123,3 +123,9 @@ def test_rank_merge_keeps_the_order_sorted_and_complete():
             checked += 1
         prio.update(idx, rng.random(64) * rng.choice([0.01, 1.0, 100.0]))
     assert checked >= 15
+
+
+@pytest.mark.parametrize("cls", [ProportionalPrioritizer, RankPrioritizer])
+def test_a_negative_priority_offset_is_refused(cls):
+    with pytest.raises(ReplayError, match="priority eps must be >= 0, got -1.0"):
+        cls(8, eps=-1.0)  # |delta| - 1 would make priorities, and the sum-tree's total, NaN

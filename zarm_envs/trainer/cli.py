@@ -5,10 +5,12 @@ from __future__ import annotations
 import argparse
 import ast
 import dataclasses
+import shutil
 import sys
 from pathlib import Path
 from typing import Any
 
+from zarm_envs.errors import ZArmEnvsError
 from zarm_envs.trainer.config import TrainConfig, field_docs
 from zarm_envs.trainer.errors import TrainerError
 
@@ -50,7 +52,8 @@ def _train_parser() -> argparse.ArgumentParser:
                              "--device, --torch-threads, --precision, --progress-bar, --tensorboard, --run-dir, "
                              "--converge-success, --converge-window may be given)")
     parser.add_argument("--overwrite", action="store_true",
-                        help="start a fresh run even if --run-dir already holds a checkpoint (it is replaced)")
+                        help="start a fresh run even if --run-dir already holds a checkpoint (it is replaced at "
+                             "the first epoch; the old tb/ event files are removed at the start)")
     parser.formatter_class = argparse.RawDescriptionHelpFormatter
     return parser
 
@@ -78,9 +81,15 @@ def train_main(argv: list[str] | None = None) -> int:
             if existing.exists() and not overwrite:
                 raise TrainerError(f"run folder {cfg.run_dir} already holds a checkpoint ({existing}); pass "
                                    f"--resume {cfg.run_dir} to continue it or --overwrite to start over")
+            if overwrite and (Path(cfg.run_dir) / "tb").is_dir():
+                shutil.rmtree(Path(cfg.run_dir) / "tb")  # else TensorBoard shows the old run under the same tags
         result = train(cfg, resume_payload=payload)
     except TrainerError as exc:
         print(f"zarm-train: error: {exc}", file=sys.stderr)
+        return 2
+    except ZArmEnvsError as exc:  # raised by the env (e.g. SimulationUnstableError), not by the trainer
+        print(f"zarm-train: error: the env failed: {type(exc).__name__}: {exc}\n(the run's last checkpoint, if "
+              f"any, is unchanged; a resume replays the same episode)", file=sys.stderr)
         return 2
     last = result.history[-1] if result.history else {}
     readout = convergence_line(cfg, result.history)
@@ -114,7 +123,7 @@ def eval_main(argv: list[str] | None = None) -> int:
         success, n = evaluate_checkpoint(args.checkpoint, episodes=args.episodes, seed=args.seed, gif=args.gif,
                                          gif_episodes=args.gif_episodes, camera=args.camera, device=args.device,
                                          env_kwargs=dict(args.env_kwargs))
-    except TrainerError as exc:
+    except ZArmEnvsError as exc:  # the trainer's errors and the env's (e.g. a RenderError for --gif)
         print(f"zarm-eval: error: {exc}", file=sys.stderr)
         return 2
     print(f"success {success:.3f} over {n} episodes")

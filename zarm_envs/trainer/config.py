@@ -164,8 +164,18 @@ class TrainConfig:
             raise ConfigError(f"converge_success must lie in (0, 1], got {self.converge_success}")
         if not 0 <= self.beta0 <= 1:
             raise ConfigError(f"beta0 must lie in [0, 1], got {self.beta0}")
-        if self.random_eps > 1:
-            raise ConfigError(f"random_eps must be <= 1 (or -1 for the default), got {self.random_eps}")
+        if not (self.random_eps == -1 or 0 <= self.random_eps <= 1):
+            raise ConfigError(f"random_eps must lie in [0, 1] (or be -1 for the default), got {self.random_eps}")
+        if not (self.alpha == -1 or self.alpha >= 0):
+            raise ConfigError(f"alpha must be >= 0 (or -1 for the default), got {self.alpha}")
+        if not 0 <= self.stop_success <= 1:
+            raise ConfigError(f"stop_success must lie in [0, 1] (0 = never stop early), got {self.stop_success}")
+        for name in ("lr_actor", "lr_critic", "priority_eps", "clip_obs", "norm_eps", "norm_clip"):
+            if not getattr(self, name) > 0:  # also refuses NaN
+                raise ConfigError(f"{name} must be > 0, got {getattr(self, name)}")
+        for name in ("action_l2", "noise_eps", "td3_target_noise", "td3_noise_clip"):
+            if not getattr(self, name) >= 0:
+                raise ConfigError(f"{name} must be >= 0, got {getattr(self, name)}")
         if not self.hidden or min(self.hidden) < 1:
             raise ConfigError(f"hidden must be a non-empty list of positive widths, got {self.hidden}")
         if not (self.device == "cpu" or self.device.startswith("cuda")):

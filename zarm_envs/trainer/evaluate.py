@@ -36,6 +36,8 @@ def evaluate_checkpoint(path: str | Path, episodes: int = 50, seed: int = 12345,
     """
     if episodes < 1:
         raise ConfigError(f"episodes must be >= 1, got {episodes}")
+    if gif and gif_episodes < 1:
+        raise ConfigError(f"gif_episodes must be >= 1 to write a GIF, got {gif_episodes}")
     policy = load_policy(path, device)
     kwargs = {**policy.env_kwargs, **(env_kwargs or {})}
     env = make_env(policy.env_id, **kwargs)

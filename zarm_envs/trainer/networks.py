@@ -86,4 +86,5 @@ class GaussianActor(nn.Module):
         # log N(u; mean, std) - sum log(1 - tanh(u)^2), the latter in a numerically stable form.
         log_prob = (-0.5 * ((u - mean) / std) ** 2 - log_std - 0.5 * math.log(2 * math.pi)).sum(-1)
         log_prob = log_prob - (2 * (math.log(2) - u - nn.functional.softplus(-2 * u))).sum(-1)
+        log_prob = log_prob - mean.shape[-1] * math.log(self.max_action)  # the density of max_action * tanh(u)
         return self.max_action * torch.tanh(u), log_prob

@@ -15,6 +15,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+import torch
 
 from zarm_envs.trainer import checkpoint
 from zarm_envs.trainer.agents import Agent, make_agent
@@ -73,6 +74,8 @@ def load_policy(path: str | Path, device: str = "cpu") -> Policy:
         CheckpointError: no readable checkpoint at ``path``.
         ConfigError: the env cannot be built or its spaces do not match the stored networks.
     """
+    if device.startswith("cuda") and not torch.cuda.is_available():
+        raise ConfigError(f"device {device!r} requested but torch sees no CUDA device; use --device cpu")
     payload = checkpoint.load(path)
     cfg = config_from_dict(dict(payload["config"], device=device, tensorboard=False, progress_bar=False))
     env = make_env(cfg.env, **cfg.env_kwargs)

@@ -90,7 +90,7 @@ class ProportionalPrioritizer(Prioritizer):
     def __init__(self, capacity: int, alpha: float = 0.6, eps: float = 1e-6) -> None:
         super().__init__(capacity)
         self.alpha = float(alpha)
-        self.eps = float(eps)
+        self.eps = _checked_eps(eps)
         self.sum_tree = SumTree(capacity)
         self.min_tree = MinTree(capacity)
         self.max_priority = 1.0
@@ -153,7 +153,7 @@ class RankPrioritizer(Prioritizer):
     def __init__(self, capacity: int, alpha: float = 0.6, eps: float = 1e-6, sort_every: int = 40) -> None:
         super().__init__(capacity)
         self.alpha = float(alpha)
-        self.eps = float(eps)
+        self.eps = _checked_eps(eps)
         self.sort_every = int(sort_every)
         self.priority = np.zeros(capacity, dtype=np.float64)  # 0 = empty slot
         self.max_priority = 1.0
@@ -269,3 +269,10 @@ def make_prioritizer(replay: str, capacity: int, alpha: float, eps: float, sort_
     if replay == "pher-rank":
         return RankPrioritizer(capacity, alpha=alpha, eps=eps, sort_every=sort_every)
     raise ReplayError(f"unknown replay {replay!r}; choose one of her, pher-rank, pher-prop")
+
+
+def _checked_eps(eps: float) -> float:
+    """The priority offset; a negative one would make priorities (and the sum-tree's total) NaN."""
+    if not float(eps) >= 0:
+        raise ReplayError(f"priority eps must be >= 0, got {eps}")
+    return float(eps)
