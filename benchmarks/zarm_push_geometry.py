@@ -26,6 +26,8 @@ from zarm_envs.scripted import policy_for
 
 PUSH_START_OFFSET = 0.06
 """Distance of a straight push's start point behind the cube centre [m] (as `zarm_envs.scripted.push_action`)."""
+SUCCESS_M = 0.05
+"""Success threshold of the task: the cube within 5 cm of the goal [m]."""
 
 
 def push_start_inside_box(cube_xy: np.ndarray, goal_xy: np.ndarray) -> bool:
@@ -53,21 +55,26 @@ def episode_classes(episodes: int) -> tuple[np.ndarray, np.ndarray]:
     for seed in range(episodes):
         obs, _ = env.reset(seed=seed)
         cube, goal = obs["observation"][3:5], obs["desired_goal"][:2]
-        solved.append(np.linalg.norm(goal - cube) < 0.05)
+        solved.append(np.linalg.norm(goal - cube) < SUCCESS_M)
         inside.append(push_start_inside_box(cube, goal))
     return np.array(solved), np.array(inside)
 
 
-def final_success(policy, episodes: int) -> np.ndarray:
-    """Final-step success of ``policy`` on seeds 0..episodes-1."""
+def final_success(policy, episodes: int) -> tuple[np.ndarray, np.ndarray]:
+    """Final-step success of ``policy`` on seeds 0..episodes-1, and per episode the cube's (distance to the
+    goal at reset, closest distance during the episode, distance at the end) [m] in the table plane."""
     env = gym.make("ZArmPush-v0")
-    out = []
+    out, distances = [], []
     for seed in range(episodes):
         obs, _ = env.reset(seed=seed)
+        goal = obs["desired_goal"][:2]
+        start = closest = float(np.linalg.norm(obs["achieved_goal"][:2] - goal))
         for _ in range(env.spec.max_episode_steps):
             obs, _, _, _, info = env.step(policy(obs))
+            closest = min(closest, float(np.linalg.norm(obs["achieved_goal"][:2] - goal)))
         out.append(info["is_success"] > 0)
-    return np.array(out)
+        distances.append((start, closest, float(np.linalg.norm(obs["achieved_goal"][:2] - goal))))
+    return np.array(out), np.array(distances)
 
 
 def main() -> None:
@@ -81,9 +88,23 @@ def main() -> None:
     print("| policy | all | push start inside box | outside box |\n|---|---|---|---|")
     policies = [(policy_for("ZArmPush-v0"), "scripted (zarm_envs.scripted)")]
     policies += [checkpoint_policy(run_dir) for run_dir in args.checkpoint]
+    failures = []
     for policy, name in policies:
-        success = final_success(policy, args.episodes)
+        success, distances = final_success(policy, args.episodes)
         print(f"| {name} | {success.mean():.2f} | {success[inside].mean():.2f} | {success[~inside].mean():.2f} |")
+        failures.append((name, success, distances))
+    print(f"\nFailed episodes: how far the goal was (median over all {args.episodes} episodes: "
+          f"{np.median(failures[0][2][:, 0]):.3f} m), and whether the cube passed within 5 cm of it and left again")
+    print("| policy | failed | of them inside the box | goal distance at reset, median [m] | passed within 5 cm, "
+          "then left | final distance, median [m] |\n|---|---|---|---|---|---|")
+    for name, success, distances in failures:
+        failed = ~success
+        d = distances[failed]
+        if not failed.any():
+            print(f"| {name} | 0 | - | - | - | - |")
+            continue
+        print(f"| {name} | {failed.sum()} | {(failed & inside).sum()} | {np.median(d[:, 0]):.3f} | "
+              f"{(d[:, 1] < SUCCESS_M).sum()} | {np.median(d[:, 2]):.3f} |")
 
 
 if __name__ == "__main__":
