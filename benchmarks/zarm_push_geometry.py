@@ -94,9 +94,9 @@ def main() -> None:
         print(f"| {name} | {success.mean():.2f} | {success[inside].mean():.2f} | {success[~inside].mean():.2f} |")
         failures.append((name, success, distances))
     print(f"\nFailed episodes: how far the goal was (median over all {args.episodes} episodes: "
-          f"{np.median(failures[0][2][:, 0]):.3f} m), and whether the cube passed within 5 cm of it and left again")
-    print("| policy | failed | of them inside the box | goal distance at reset, median [m] | passed within 5 cm, "
-          "then left | final distance, median [m] |\n|---|---|---|---|---|---|")
+          f"{np.median(failures[0][2][:, 0]):.3f} m), and whether the cube was within 5 cm of it at reset or at a step, and left again")
+    print("| policy | failed | of them inside the box | goal distance at reset, median [m] | within 5 cm at some "
+          "point, then left | final distance, median [m] |\n|---|---|---|---|---|---|")
     for name, success, distances in failures:
         failed = ~success
         d = distances[failed]
