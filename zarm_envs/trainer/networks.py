@@ -75,6 +75,7 @@ class GaussianActor(nn.Module):
         super().__init__()
         self.net = mlp(in_dim, 2 * action_dim, hidden)
         self.max_action = float(max_action)
+        self.log_scale = action_dim * math.log(self.max_action)  # log |d a / d tanh(u)|, 0 for max_action = 1
 
     def forward(self, x: torch.Tensor, deterministic: bool = False) -> tuple[torch.Tensor, torch.Tensor]:
         mean, log_std = self.net(x).chunk(2, dim=-1)
@@ -86,5 +87,6 @@ class GaussianActor(nn.Module):
         # log N(u; mean, std) - sum log(1 - tanh(u)^2), the latter in a numerically stable form.
         log_prob = (-0.5 * ((u - mean) / std) ** 2 - log_std - 0.5 * math.log(2 * math.pi)).sum(-1)
         log_prob = log_prob - (2 * (math.log(2) - u - nn.functional.softplus(-2 * u))).sum(-1)
-        log_prob = log_prob - mean.shape[-1] * math.log(self.max_action)  # the density of max_action * tanh(u)
+        if self.log_scale:  # the density of max_action * tanh(u)
+            log_prob = log_prob - self.log_scale
         return self.max_action * torch.tanh(u), log_prob

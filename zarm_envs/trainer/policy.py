@@ -24,6 +24,8 @@ from zarm_envs.trainer.envs import EnvSpec, describe, make_env
 from zarm_envs.trainer.errors import ConfigError
 from zarm_envs.trainer.loop import Inputs
 
+_UNUSED_RNG = np.random.default_rng(0)  # deterministic acting draws nothing from it
+
 
 @dataclass
 class Policy:
@@ -51,7 +53,7 @@ class Policy:
         if o.shape[:-1] != g.shape[:-1]:
             raise ConfigError(f"observation batch {o.shape} and desired_goal batch {g.shape} differ in length")
         single = o.ndim == 1
-        action = self.agent.act(self.inputs(np.atleast_2d(o), np.atleast_2d(g)), False, np.random.default_rng(0))
+        action = self.agent.act(self.inputs(np.atleast_2d(o), np.atleast_2d(g)), False, _UNUSED_RNG)
         action = action.astype(np.float32)
         return action[0] if single else action
 
