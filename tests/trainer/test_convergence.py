@@ -33,6 +33,6 @@ def test_report_says_where_the_run_stands():
     assert converged.describe() == "MA5 1.00, >= 0.9 since epoch 6"
     learning = convergence_report([0.0, 0.5, 1.0, 0.5], 0.9, 2)
     assert learning.held_since is None and (learning.best, learning.best_epoch) == (0.75, 3)
-    assert learning.describe() == "MA2 0.75, best 0.75 at epoch 3, not yet >= 0.9"
+    assert learning.describe() == "MA2 0.75, best MA2 0.75 at epoch 3, not yet >= 0.9"
     with pytest.raises(ValueError, match="at least one epoch"):
         convergence_report([], 0.9, 5)

@@ -47,15 +47,16 @@ class ConvergenceReport:
     held_since: int | None
     """The epoch from which the average has been >= threshold, if it is now."""
     best: float
+    """The highest trailing average so far, at best_epoch."""
     best_epoch: int
 
     def describe(self) -> str:
         """One line for the epoch message, e.g. 'MA5 0.93, >= 0.9 since epoch 12' or
-        'MA5 0.41, best 0.45 at epoch 98, not yet >= 0.9'."""
+        'MA5 0.41, best MA5 0.45 at epoch 98, not yet >= 0.9' (the best of the moving average)."""
         text = f"MA{self.window} {self.smoothed:.2f}"
         if self.held_since is not None:
             return f"{text}, >= {self.threshold:g} since epoch {self.held_since}"
-        return f"{text}, best {self.best:.2f} at epoch {self.best_epoch}, not yet >= {self.threshold:g}"
+        return f"{text}, best MA{self.window} {self.best:.2f} at epoch {self.best_epoch}, not yet >= {self.threshold:g}"
 
 
 def convergence_report(curve: Sequence[float], threshold: float, window: int) -> ConvergenceReport:
