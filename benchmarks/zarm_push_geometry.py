@@ -26,8 +26,6 @@ from zarm_envs.scripted import policy_for
 
 PUSH_START_OFFSET = 0.06
 """Distance of a straight push's start point behind the cube centre [m] (as `zarm_envs.scripted.push_action`)."""
-SUCCESS_M = 0.05
-"""Success threshold of the task: the cube within 5 cm of the goal [m]."""
 
 
 def push_start_inside_box(cube_xy: np.ndarray, goal_xy: np.ndarray) -> bool:
@@ -55,7 +53,7 @@ def episode_classes(episodes: int) -> tuple[np.ndarray, np.ndarray]:
     for seed in range(episodes):
         obs, _ = env.reset(seed=seed)
         cube, goal = obs["observation"][3:5], obs["desired_goal"][:2]
-        solved.append(np.linalg.norm(goal - cube) < SUCCESS_M)
+        solved.append(np.linalg.norm(goal - cube) < env.unwrapped.task.distance_threshold)
         inside.append(push_start_inside_box(cube, goal))
     return np.array(solved), np.array(inside)
 
@@ -88,6 +86,9 @@ def main() -> None:
     print("| policy | all | push start inside box | outside box |\n|---|---|---|---|")
     policies = [(policy_for("ZArmPush-v0"), "scripted (zarm_envs.scripted)")]
     policies += [checkpoint_policy(run_dir) for run_dir in args.checkpoint]
+    env = gym.make("ZArmPush-v0")
+    success_m = env.unwrapped.task.distance_threshold  # the task's own success radius (5 cm)
+    env.close()
     failures = []
     for policy, name in policies:
         success, distances = final_success(policy, args.episodes)
@@ -104,7 +105,7 @@ def main() -> None:
             print(f"| {name} | 0 | - | - | - | - |")
             continue
         print(f"| {name} | {failed.sum()} | {(failed & inside).sum()} | {np.median(d[:, 0]):.3f} | "
-              f"{(d[:, 1] < SUCCESS_M).sum()} | {np.median(d[:, 2]):.3f} |")
+              f"{(d[:, 1] < success_m).sum()} | {np.median(d[:, 2]):.3f} |")
 
 
 if __name__ == "__main__":
