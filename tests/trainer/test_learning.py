@@ -34,3 +34,16 @@ def test_bf16_updates_learn_reach(tmp_path, algo):
                        stop_patience=2)
     successes = [row["test_success"] for row in train(cfg).history]
     assert successes[-1] >= 0.9, successes
+
+
+@pytest.mark.parametrize("algo", ["ddpg", "td3"])
+def test_glorot_init_learns_reach(tmp_path, algo):
+    """init="glorot" (baselines' Glorot-uniform weights, zero biases) learns within the same budget.
+
+    Measured: DDPG holds 0.9 from epoch 3 and TD3 from epoch 3 (torch init: 4 and 3). SAC with glorot
+    reaches 1.0 only at epoch 6, the budget's last, so it is not tested here: too close to the edge.
+    """
+    cfg = small_config(tmp_path, algo=algo, replay="pher-rank", init="glorot", epochs=6, stop_success=0.9,
+                       stop_patience=2)
+    successes = [row["test_success"] for row in train(cfg).history]
+    assert successes[-1] >= 0.9, successes

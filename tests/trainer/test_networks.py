@@ -58,3 +58,31 @@ def test_sac_log_probability_is_the_density_of_the_scaled_squashed_action():
         keep = (action.abs() < 0.99 * max_action).all(-1)  # atanh is ill-conditioned at the bounds
         assert keep.sum() > 32
         torch.testing.assert_close(log_prob[keep], dist.log_prob(action).sum(-1)[keep], rtol=1e-4, atol=1e-3)
+
+
+def test_glorot_init_gives_zero_biases_and_glorot_bounds_and_torch_init_stays_the_default():
+    torch.manual_seed(0)
+    default = mlp(28, 4, (256, 256))
+    torch.manual_seed(0)
+    assert all(torch.equal(a, b) for a, b in zip(default.parameters(), mlp(28, 4, (256, 256), "torch").parameters()))
+    glorot = mlp(28, 4, (256, 256), "glorot")
+    for layer in (m for m in glorot.modules() if isinstance(m, nn.Linear)):
+        fan_out, fan_in = layer.weight.shape
+        bound = (6.0 / (fan_in + fan_out)) ** 0.5
+        assert torch.count_nonzero(layer.bias) == 0
+        assert layer.weight.abs().max() <= bound
+        assert layer.weight.abs().max() > 0.95 * bound  # uniform over the whole range, not a narrower one
+    hidden = next(m for m in default.modules() if isinstance(m, nn.Linear) and m.in_features == 256)
+    assert hidden.weight.abs().max() <= 256**-0.5 and torch.count_nonzero(hidden.bias) > 0
+
+
+def test_an_unknown_init_is_refused_by_name():
+    import pytest
+
+    from zarm_envs.trainer.config import TrainConfig
+    from zarm_envs.trainer.errors import ConfigError
+
+    with pytest.raises(ConfigError, match="unknown init 'xavier'"):
+        TrainConfig(init="xavier").validate()
+    with pytest.raises(ValueError, match="unknown init 'he'"):
+        mlp(3, 1, (4,), "he")

@@ -12,7 +12,7 @@ from zarm_envs.trainer.loop import config_for_resume, train
 KEYS = ("epoch", "env_steps", "updates", "episodes", "test_success", "train_success", "buffer_transitions", "beta")
 
 
-@pytest.mark.parametrize("replay", ["pher-rank", "pher-prop"])
+@pytest.mark.parametrize("replay", ["her", "pher-rank", "pher-prop"])
 def test_stop_and_resume_equals_an_uninterrupted_run(tmp_path, replay):
     base = {"algo": "td3", "replay": replay, "epochs": 2, "cycles_per_epoch": 4, "updates_per_cycle": 10,
             "n_test_episodes": 3}
@@ -34,7 +34,8 @@ def test_stop_and_resume_equals_an_uninterrupted_run(tmp_path, replay):
     final_a, final_b = checkpoint.load(straight.run_dir), checkpoint.load(resumed.run_dir)
     for name in ("obs", "ag", "g", "actions"):
         np.testing.assert_array_equal(final_a["replay"][name], final_b["replay"][name])
-    np.testing.assert_array_equal(final_a["prioritizer"]["values"], final_b["prioritizer"]["values"])
+    if replay != "her":
+        np.testing.assert_array_equal(final_a["prioritizer"]["values"], final_b["prioritizer"]["values"])
     for key, tensor in final_a["agent"]["modules"]["actor"].items():
         torch.testing.assert_close(tensor, final_b["agent"]["modules"]["actor"][key], rtol=0, atol=0)
 

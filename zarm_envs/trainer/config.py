@@ -18,6 +18,7 @@ REPLAYS = ("her", "pher-rank", "pher-prop")
 GOAL_STRATEGIES = ("future", "final", "episode")
 PRECISIONS = ("fp32", "bf16")
 TARGET_UPDATES = ("cycle", "update")
+INITS = ("torch", "glorot")
 
 
 @dataclass
@@ -51,6 +52,9 @@ class TrainConfig:
     """Deterministic test episodes at the end of every epoch."""
     hidden: tuple[int, ...] = (256, 256, 256)
     """Hidden layer widths of every actor and critic MLP."""
+    init: str = "torch"
+    """Initial weights of every MLP: torch (nn.Linear's default, uniform in +-1/sqrt(fan_in), biases too) or
+    glorot (Glorot-uniform weights and zero biases, as OpenAI baselines' HER and DRLib)."""
     lr_actor: float = 1e-3
     """Adam learning rate of the actor."""
     lr_critic: float = 1e-3
@@ -182,6 +186,8 @@ class TrainConfig:
             raise ConfigError(f"unknown device {self.device!r}; use cpu, cuda or cuda:N")
         if self.target_update not in TARGET_UPDATES:
             raise ConfigError(f"unknown target_update {self.target_update!r}; choose one of {', '.join(TARGET_UPDATES)}")
+        if self.init not in INITS:
+            raise ConfigError(f"unknown init {self.init!r}; choose one of {', '.join(INITS)}")
         if self.precision not in PRECISIONS:
             raise ConfigError(f"unknown precision {self.precision!r}; choose one of {', '.join(PRECISIONS)}")
         return self

@@ -7,6 +7,8 @@ import math
 import torch
 from torch import nn
 
+from zarm_envs.trainer.config import INITS
+
 
 class MLP(nn.Sequential):
     """Linear-ReLU stack ending in a linear layer whose product always runs in fp32.
@@ -26,27 +28,38 @@ class MLP(nn.Sequential):
             return head(x.float())
 
 
-def mlp(in_dim: int, out_dim: int, hidden: tuple[int, ...]) -> MLP:
+def mlp(in_dim: int, out_dim: int, hidden: tuple[int, ...], init: str = "torch") -> MLP:
     """Linear-ReLU stack ending in a linear layer.
+
+    ``init`` is "torch" (``nn.Linear``'s own: weights and biases uniform in +-1/sqrt(fan_in)) or "glorot"
+    (Glorot-uniform weights, zero biases: what OpenAI baselines' HER and TF1's dense layers use).
 
     The ReLUs work in place on the linear layer's fresh output (which its backward does not need): the same
     values and gradients with one 256 x 256 buffer fewer per layer and pass, which at batch 256 is a few
     percent of an update.
     """
+    if init not in INITS:
+        raise ValueError(f"unknown init {init!r}; choose one of {', '.join(INITS)}")
     layers: list[nn.Module] = []
     for width in hidden:
         layers += [nn.Linear(in_dim, width), nn.ReLU(inplace=True)]
         in_dim = width
     layers.append(nn.Linear(in_dim, out_dim))
+    if init == "glorot":
+        for layer in layers:
+            if isinstance(layer, nn.Linear):
+                nn.init.xavier_uniform_(layer.weight)
+                nn.init.zeros_(layer.bias)
     return MLP(*layers)
 
 
 class DeterministicActor(nn.Module):
     """a = max_action * tanh(MLP(x))."""
 
-    def __init__(self, in_dim: int, action_dim: int, hidden: tuple[int, ...], max_action: float) -> None:
+    def __init__(self, in_dim: int, action_dim: int, hidden: tuple[int, ...], max_action: float,
+                 init: str = "torch") -> None:
         super().__init__()
-        self.net = mlp(in_dim, action_dim, hidden)
+        self.net = mlp(in_dim, action_dim, hidden, init)
         self.max_action = float(max_action)
 
     def forward(self, x: torch.Tensor) -> torch.Tensor:
@@ -56,9 +69,10 @@ class DeterministicActor(nn.Module):
 class Critic(nn.Module):
     """Q(x, a / max_action)."""
 
-    def __init__(self, in_dim: int, action_dim: int, hidden: tuple[int, ...], max_action: float) -> None:
+    def __init__(self, in_dim: int, action_dim: int, hidden: tuple[int, ...], max_action: float,
+                 init: str = "torch") -> None:
         super().__init__()
-        self.net = mlp(in_dim + action_dim, 1, hidden)
+        self.net = mlp(in_dim + action_dim, 1, hidden, init)
         self.max_action = float(max_action)
 
     def forward(self, x: torch.Tensor, action: torch.Tensor) -> torch.Tensor:
@@ -71,9 +85,10 @@ LOG_STD_MIN, LOG_STD_MAX = -5.0, 2.0
 class GaussianActor(nn.Module):
     """Tanh-squashed Gaussian policy: returns an action and its log-probability (with the tanh correction)."""
 
-    def __init__(self, in_dim: int, action_dim: int, hidden: tuple[int, ...], max_action: float) -> None:
+    def __init__(self, in_dim: int, action_dim: int, hidden: tuple[int, ...], max_action: float,
+                 init: str = "torch") -> None:
         super().__init__()
-        self.net = mlp(in_dim, 2 * action_dim, hidden)
+        self.net = mlp(in_dim, 2 * action_dim, hidden, init)
         self.max_action = float(max_action)
         self.log_scale = action_dim * math.log(self.max_action)  # log |d a / d tanh(u)|, 0 for max_action = 1
 

@@ -18,8 +18,8 @@ class DDPG(Agent):
 
     def __init__(self, in_dim: int, action_dim: int, max_action: float, cfg: TrainConfig) -> None:
         super().__init__(in_dim, action_dim, max_action, cfg)
-        self.actor = DeterministicActor(in_dim, action_dim, cfg.hidden, max_action).to(self.device)
-        self.critic = Critic(in_dim, action_dim, cfg.hidden, max_action).to(self.device)
+        self.actor = DeterministicActor(in_dim, action_dim, cfg.hidden, max_action, cfg.init).to(self.device)
+        self.critic = Critic(in_dim, action_dim, cfg.hidden, max_action, cfg.init).to(self.device)
         self.actor_target = copy.deepcopy(self.actor)
         self.critic_target = copy.deepcopy(self.critic)
         self.actor_opt = adam(self.actor.parameters(), lr=cfg.lr_actor)

@@ -23,9 +23,9 @@ class SAC(Agent):
 
     def __init__(self, in_dim: int, action_dim: int, max_action: float, cfg: TrainConfig) -> None:
         super().__init__(in_dim, action_dim, max_action, cfg)
-        self.actor = GaussianActor(in_dim, action_dim, cfg.hidden, max_action).to(self.device)
-        self.critic1 = Critic(in_dim, action_dim, cfg.hidden, max_action).to(self.device)
-        self.critic2 = Critic(in_dim, action_dim, cfg.hidden, max_action).to(self.device)
+        self.actor = GaussianActor(in_dim, action_dim, cfg.hidden, max_action, cfg.init).to(self.device)
+        self.critic1 = Critic(in_dim, action_dim, cfg.hidden, max_action, cfg.init).to(self.device)
+        self.critic2 = Critic(in_dim, action_dim, cfg.hidden, max_action, cfg.init).to(self.device)
         self.critic1_target = copy.deepcopy(self.critic1)
         self.critic2_target = copy.deepcopy(self.critic2)
         self.actor_opt = adam(self.actor.parameters(), lr=cfg.lr_actor)
