@@ -221,13 +221,14 @@ def read_rows(out: Path) -> list[dict]:
         return list(csv.DictReader(f))
 
 
-def tagged_rows(spec: str) -> list[dict]:
-    """The rows of a --summarize input `OUT` or `TAG=OUT` (prioritized replays renamed `replay [TAG]`)."""
+def tagged_rows(spec: str, tag_her: bool = False) -> list[dict]:
+    """The rows of a --summarize input `OUT` or `TAG=OUT` (prioritized replays renamed `replay [TAG]`, and
+    uniform `her` too when `tag_her`, to compare variants of HER itself)."""
     tag, _, out = spec.rpartition("=")
     rows = read_rows(Path(out))
     if tag:
         for r in rows:
-            if r["replay"] != "her":
+            if tag_her or r["replay"] != "her":
                 r["replay"] = f"{r['replay']} [{tag}]"
     return rows
 
@@ -341,7 +342,10 @@ def main() -> None:
                         help="only print the table for OUT/curves.csv (and write OUT/curves.png); several OUTs "
                              "(folders or CSV files) are merged, plotted only with --plot. TAG=OUT shows the "
                              "prioritized replays of OUT as 'pher-rank [TAG]' (her rows keep their name: beta and "
-                             "the priorities do not touch uniform HER)")
+                             "the priorities do not touch uniform HER; see --tag-her)")
+    parser.add_argument("--tag-her", action="store_true",
+                        help="with --summarize: TAG=OUT renames uniform 'her' rows too, e.g. to compare HER "
+                             "variants: --tag-her --compare her 'her [glorot]'")
     parser.add_argument("--only-replays", nargs="+", default=None, help="with --summarize: keep only these replays")
     parser.add_argument("--max-epoch", type=int, default=None, help="with --summarize: ignore later epochs")
     parser.add_argument("--merge-envs", metavar="NAME", default=None,
@@ -356,7 +360,7 @@ def main() -> None:
                              "mean of its last 10 epochs)")
     args = parser.parse_args()
     if args.summarize:
-        rows = [r for out in args.summarize for r in tagged_rows(out)]
+        rows = [r for out in args.summarize for r in tagged_rows(out, args.tag_her)]
         if args.only_replays is not None:
             rows = [r for r in rows if r["replay"].split(" [")[0] in args.only_replays]
         if args.max_epoch is not None:

@@ -96,3 +96,15 @@ def test_set_overrides_parse_each_value_as_its_fields_type():
         curves.config_overrides(["env_kwargs=[1, 2]"])
     with pytest.raises(SystemExit, match="other than the job's own"):
         curves.config_overrides(["seed=3"])
+
+
+def test_a_tag_renames_uniform_her_only_when_asked(tmp_path):
+    path = tmp_path / "curves.csv"
+    rows = _rows("her", 0, [0.1]) + _rows("pher-rank", 0, [0.2])
+    with open(path, "w", newline="") as f:
+        writer = curves.csv.DictWriter(f, fieldnames=list(rows[0]))
+        writer.writeheader()
+        writer.writerows(rows)
+    assert [r["replay"] for r in curves.tagged_rows(f"v={path}")] == ["her", "pher-rank [v]"]
+    assert [r["replay"] for r in curves.tagged_rows(f"v={path}", tag_her=True)] == ["her [v]", "pher-rank [v]"]
+    assert [r["replay"] for r in curves.tagged_rows(str(path), tag_her=True)] == ["her", "pher-rank"]
