@@ -14,7 +14,7 @@ from hypothesis import strategies as st
 from tests.conftest import make
 from zarm_envs._paths import asset_path
 from zarm_envs.envs.zarm import WORKSPACE_HIGH, WORKSPACE_LOW
-from zarm_envs.robots.zarm_s622 import HOME, ZArmS622
+from zarm_envs.robots.zarm_s622 import HOME, TCP_DOWN_QUAT, ZArmS622
 from zarm_envs.scripted import policy_for
 from zarm_envs.twin.pose import movel_to_pose, pose_to_movel, zyx_deg_to_matrix
 
@@ -157,6 +157,13 @@ def test_invalid_tool_orientation_is_refused():
     with pytest.raises(ValueError, match="tcp_quat"):
         ZArmS622(start_tcp=(-0.3, 0, 0.1), workspace_low=WORKSPACE_LOW, workspace_high=WORKSPACE_HIGH,
                  tcp_quat=(1, 1, 0, 0))
+
+
+def test_tool_orientation_is_stored_as_an_exact_unit_quaternion():
+    assert abs(np.linalg.norm(TCP_DOWN_QUAT) - 1.0) < 1e-15
+    robot = ZArmS622(start_tcp=(-0.3, 0, 0.1), workspace_low=WORKSPACE_LOW, workspace_high=WORKSPACE_HIGH,
+                     tcp_quat=(0.0, 0.7071068, 0.7071068, 0.0))  # unit to 1e-7: accepted and normalised
+    assert abs(np.linalg.norm(robot.tcp_quat) - 1.0) < 1e-15
 
 
 def test_rgbd_camera_slot_exists():

@@ -25,7 +25,7 @@ HOME = np.radians([0.0, -90.0, 90.0, -90.0, -90.0, 0.0])
 """The `home` keyframe [rad]: tool axis down, flange at (-0.342, -0.102, 0.320) m."""
 MAX_JOINT_SPEEDS = (3.15, 3.15, 3.15, 3.2, 3.2, 3.2)
 """Joint speed limits [rad/s] (inferred from the FAIRINO FR3)."""
-TCP_DOWN_QUAT = np.array([0.0, 0.70710678, 0.70710678, 0.0])
+TCP_DOWN_QUAT = np.array([0.0, np.sqrt(0.5), np.sqrt(0.5), 0.0])
 """TCP orientation at `home` (w, x, y, z): tool z down, gripper y (finger travel) along world +x."""
 FINGER_TRAVEL = 0.05
 """Travel of each finger [m] (stroke 0..100 mm)."""
@@ -104,7 +104,7 @@ class ZArmS622(Robot):
         quat = np.asarray(tcp_quat, dtype=np.float64)
         if quat.shape != (4,) or not np.isclose(np.linalg.norm(quat), 1.0, atol=1e-6):
             raise ValueError(f"tcp_quat must be a unit quaternion (w, x, y, z), got {tcp_quat!r}")
-        self.tcp_quat = quat
+        self.tcp_quat = quat / np.linalg.norm(quat)  # unit to rounding, whatever the input's last digits
         self._movel_angles = pose_to_movel(np.zeros(3), quat)[3:]  # the orientation is fixed
         if not (np.all(self.start_tcp >= self.workspace_low) and np.all(self.start_tcp <= self.workspace_high)):
             raise ValueError(f"start_tcp {self.start_tcp} lies outside the workspace box")
