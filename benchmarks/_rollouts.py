@@ -11,6 +11,7 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 sys.path.insert(0, str(Path(__file__).resolve().parent))
+from _grasp_hold import grasp_hold_statistics
 from anchor_env import make
 
 from zarm_envs.scripted import POLICIES
@@ -123,6 +124,8 @@ def main() -> None:
         random_stats, grip_end = random_action_statistics(args.side, task, args.random_episodes)
         result[task].update(random_stats)
         result[task]["_grip_end"] = grip_end
+        if task == "pick_and_place":
+            result[task].update(grasp_hold_statistics(args.side, args.episodes))
     print("RESULT " + json.dumps(result))
 
 

@@ -1,10 +1,12 @@
-"""Equivalence with the anchor: scripted success, reset and random-action statistics on the same seeds.
+"""Equivalence with the anchor: scripted success, reset, random-action and grasp statistics on the same seeds.
 
     python benchmarks/equivalence.py [--episodes 100] [--resets 1000] [--random-episodes 300]
 
 The random-action rows replay the same seeded open-loop uniform actions on both sides: how often the cube
 moves (what HER exploration starts from) and how far the grip travels. The paired line after the table
 gives, per task, the median distance between the two sides' final grip positions over those episodes.
+The grasp rows (PickAndPlace, `_grasp_hold.py`) lift the cube with the scripted controller on --episodes
+seeds and count how often it is still held after fast or random motions.
 
 Creates benchmarks/.anchor-venv (mujoco 3.11.0 + gymnasium-robotics 1.4.2) on first use.
 Fails (exit 1) if scripted success rates differ by more than 10 points on any task.
