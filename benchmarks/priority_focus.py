@@ -16,7 +16,10 @@ move the object, since only they can teach the critic how to reach an object goa
 With --test-episodes N it also runs the checkpoint's policy for N deterministic test episodes (test-stream
 reset seeds from index 10,000 on, which no training-time evaluation uses) and reports the share in which the
 object moved by more than --episode-cm, the success rate, and the share of goals already met at reset
-(distance < 5 cm), which tells a policy that pushes from one that only inherits easy resets.
+(distance < 5 cm), which tells a policy that pushes from one that only inherits easy resets. It also reports
+the share in which the object rose by more than 2 cm at some step, and the success rate split by goal height:
+goals less than 5 cm above the object's start (a push along the table can meet them, the success threshold
+being 5 cm) and goals 5 cm or more above it (only a lift meets them; PickAndPlace only).
 
     python benchmarks/priority_focus.py /tmp/curves_fixbeta/push_ddpg/zarm_envs_FetchPush_v0_ddpg_pher-rank_s0 \\
         /tmp/curves_s1/push/zarm_envs_FetchPush_v0_ddpg_her_s1 --test-episodes 50
@@ -92,13 +95,20 @@ def test_behaviour(payload: dict, n_episodes: int, episode_cm: float) -> dict:
     cfg = config_from_dict({**payload["config"], "tensorboard": False, "progress_bar": False})
     run = build_run(cfg)
     restore(run, payload)
-    moved, success, met = [], [], []
+    moved, success, met, raised, high_goal = [], [], [], [], []
     for i in range(n_episodes):
         episode, ok = rollout(run, run.test_env, seed_for(cfg.seed, TEST_STREAM, 10_000 + i), explore=False)
-        moved.append(np.linalg.norm(episode["ag"][-1] - episode["ag"][0]) > episode_cm * 1e-2)
-        met.append(np.linalg.norm(episode["ag"][0] - episode["g"][0]) < 0.05)
+        ag, goal = episode["ag"], episode["g"][0]
+        moved.append(np.linalg.norm(ag[-1] - ag[0]) > episode_cm * 1e-2)
+        met.append(np.linalg.norm(ag[0] - goal) < 0.05)
+        raised.append(ag[:, 2].max() - ag[0, 2] > 0.02)
+        high_goal.append(goal[2] - ag[0, 2] >= 0.05)  # out of reach of a push: the cube must be lifted
         success.append(ok)
-    return {"moved": float(np.mean(moved)), "success": float(np.mean(success)), "met": float(np.mean(met))}
+    success, high_goal = np.array(success), np.array(high_goal)
+    return {"moved": float(np.mean(moved)), "success": float(np.mean(success)), "met": float(np.mean(met)),
+            "raised": float(np.mean(raised)), "high goals": int(high_goal.sum()),
+            "success, low goal": float(success[~high_goal].mean()) if (~high_goal).any() else float("nan"),
+            "success, high goal": float(success[high_goal].mean()) if high_goal.any() else float("nan")}
 
 
 def main() -> None:
@@ -123,13 +133,15 @@ def main() -> None:
                   f"| {moving / still:.2f}x |")
     if args.test_episodes:
         print(f"\n{args.test_episodes} deterministic test episodes per run (reset seeds from test index 10,000):\n")
-        print(f"| run | epoch | object moved > {args.episode_cm:g} cm | success | goal met at reset |")
-        print("|---|---|---|---|---|")
+        print(f"| run | epoch | object moved > {args.episode_cm:g} cm | object raised > 2 cm | success | "
+              "goal met at reset | success, goal < 5 cm above the object | success, goal >= 5 cm above (n) |")
+        print("|---|---|---|---|---|---|---|---|")
         for payload in payloads:
             cfg = payload["config"]
             b = test_behaviour(payload, args.test_episodes, args.episode_cm)
             print(f"| {cfg['env']} {cfg['algo']} {cfg['replay']} s{cfg['seed']} | {payload['progress']['epoch']} | "
-                  f"{b['moved']:.2f} | {b['success']:.2f} | {b['met']:.2f} |")
+                  f"{b['moved']:.2f} | {b['raised']:.2f} | {b['success']:.2f} | {b['met']:.2f} | "
+                  f"{b['success, low goal']:.2f} | {b['success, high goal']:.2f} ({b['high goals']}) |")
 
 
 if __name__ == "__main__":
