@@ -15,7 +15,7 @@ from anchor_env import make
 from zarm_envs.scripted import pick_and_place_action
 
 LIFT = 0.08  # the scripted grasp carries the cube to this height above its rest position
-AMPLITUDE = 0.075  # out-and-back motions go this far from the lift point
+AMPLITUDE = 0.075  # commanded out-and-back distance (the action moves the mocap target 5 cm per unit)
 HELD_CM = 3.0  # cube centre within this distance of the grip point at the end: still held
 MOTIONS = ("speed 0.2", "speed 0.5", "speed 1.0", "uniform random")
 
@@ -43,7 +43,7 @@ def motion_actions(motion: str, rng: np.random.Generator) -> np.ndarray:
     direction = rng.normal(size=3)
     direction[2] = abs(direction[2])  # never down into the table
     direction /= np.linalg.norm(direction)
-    steps = max(1, round(AMPLITUDE / (0.05 * speed)))  # 5 cm per step at action 1
+    steps = max(1, round(AMPLITUDE / (0.05 * speed)))  # steps each way
     sign = np.tile(np.r_[np.ones(steps), -np.ones(steps)], 15)[:15]  # out and back, repeated
     actions[:, :3] = speed * sign[:, None] * direction
     return actions

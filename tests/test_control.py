@@ -91,3 +91,22 @@ def test_scripted_controller_solves_the_task(env_id, minimum):
             obs, _, _, _, info = env.step(policy(obs))
         wins.append(info["is_success"])
     assert np.mean(wins) >= minimum
+
+
+def test_grasped_cube_stays_in_the_hand_at_full_speed():
+    """Once lifted, the cube must survive full-speed reversals: a weaker grasp would make PickAndPlace harder
+    to learn than Fetch's (benchmarks/equivalence.py compares the two sides on 100 seeds)."""
+    env, policy = make("zarm_envs/FetchPickAndPlace-v0"), policy_for("zarm_envs/FetchPickAndPlace-v0")
+    for seed in range(6):
+        obs, _ = env.reset(seed=seed)
+        rest = obs["observation"][3:6].copy()
+        lifted = {**obs, "desired_goal": rest + [0.0, 0.0, 0.08]}
+        for _ in range(30):
+            obs, *_ = env.step(policy(lifted))
+            lifted = {**obs, "desired_goal": lifted["desired_goal"]}
+        assert obs["observation"][5] > rest[2] + 0.06, f"seed {seed}: the scripted grasp did not lift the cube"
+        direction = np.array([np.cos(seed), np.sin(seed), 0.5])
+        for sign in (1, 1, -1, -1, 1, 1, -1, -1):
+            obs, *_ = env.step(np.array([*(sign * direction / np.linalg.norm(direction)), -1.0], np.float32))
+        grip, cube = obs["observation"][0:3], obs["observation"][3:6]
+        assert np.linalg.norm(cube - grip) < 0.03 and cube[2] > rest[2] + 0.02, f"seed {seed}: the cube slipped out"
