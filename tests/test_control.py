@@ -1,4 +1,4 @@
-"""Control response: hand speed at full action, gripper timing, blocked gripper, scripted success."""
+"""Control response: hand speed at full action, gripper timing, blocked gripper, grasp hold, scripted success."""
 
 import numpy as np
 import pytest
