@@ -5,7 +5,9 @@ object moved (achieved goal displaced by more than --move-mm between t and t+1; 
 achieved goal is the object position) and reports:
 
 - their share of the buffer, and the share of the sampling probability that falls on them,
-- the same for whole episodes in which the object moved by more than --episode-cm,
+- the same for whole episodes in which the object moved by more than --episode-cm, and for episodes in which
+  it rose more than 2 cm above its start height at some step (lifted, or tipped up; PickAndPlace's goals in
+  the air need such data), with the share of such episodes among the newest 10 %,
 - the sampling mass on the newest 10 % of transitions (fresh data enters with the maximum priority),
 - the mean priority (|TD error| + eps) of moving and still transitions.
 
@@ -37,6 +39,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))  # this checkout
 
 from zarm_envs.trainer import checkpoint
 
+RAISE_CM = 2.0  # an episode in which the object rose this far above its start height "raises" it
+
 
 def sampling_probability(payload: dict, n_transitions: int) -> tuple[np.ndarray, np.ndarray | None]:
     """P(i) of every filled transition index 0..n-1 under the run's prioritizer, and the priorities (or None)."""
@@ -66,15 +70,19 @@ def focus_report(payload: dict, move_mm: float, episode_cm: float) -> dict:
     moving = step_move > move_mm * 1e-3
     episode_move = np.linalg.norm(ag[:, -1] - ag[:, 0], axis=-1)
     moving_ep = np.repeat(episode_move > episode_cm * 1e-2, horizon)
+    raising = ag[:, :, 2].max(axis=1) - ag[:, 0, 2] > RAISE_CM * 1e-2  # per episode: the object rose (lifted)
     # Newest 10 %: the ring writes slots in order, so next_slot is the oldest (slot 0 until it is full).
     age = (np.arange(n_ep) - int(replay["next_slot"])) % n_ep
     newest = np.repeat(age >= 0.9 * n_ep, horizon)
     cfg, progress = payload["config"], payload["progress"]
     row = {"run": f"{cfg['env']} {cfg['algo']} {cfg['replay']} s{cfg['seed']}", "epoch": progress["epoch"],
            "transitions": n}
-    for name, mask in (("moving step", moving), ("moving episode", moving_ep), ("newest 10%", newest)):
+    groups = (("moving step", moving), ("moving episode", moving_ep), ("raising episode", np.repeat(raising, horizon)),
+              ("newest 10%", newest))
+    for name, mask in groups:
         share, mass = mask.mean(), prob[mask].sum()
         row[name] = (share, mass, mass / share if share > 0 else float("nan"))
+    row["raising share, newest 10% of episodes"] = raising[age >= 0.9 * n_ep].mean()
     if priority is not None:
         row["mean priority moving / still"] = (priority[moving].mean(), priority[~moving].mean())
     return row
@@ -101,7 +109,7 @@ def test_behaviour(payload: dict, n_episodes: int, episode_cm: float) -> dict:
         ag, goal = episode["ag"], episode["g"][0]
         moved.append(np.linalg.norm(ag[-1] - ag[0]) > episode_cm * 1e-2)
         met.append(np.linalg.norm(ag[0] - goal) < 0.05)
-        raised.append(ag[:, 2].max() - ag[0, 2] > 0.02)
+        raised.append(ag[:, 2].max() - ag[0, 2] > RAISE_CM * 1e-2)
         high_goal.append(goal[2] - ag[0, 2] >= 0.05)  # out of reach of a push: the cube must be lifted
         success.append(ok)
     success, high_goal = np.array(success), np.array(high_goal)
@@ -123,10 +131,12 @@ def main() -> None:
     payloads = [checkpoint.load(path) for path in args.runs]
     for payload in payloads:
         row = focus_report(payload, args.move_mm, args.episode_cm)
-        for group in ("moving step", "moving episode", "newest 10%"):
+        for group in ("moving step", "moving episode", "raising episode", "newest 10%"):
             share, mass, focus = row[group]
             print(f"| {row['run']} | {row['epoch']} | {row['transitions']} | {group} | {share:.3f} | {mass:.3f} | "
                   f"{focus:.2f}x |")
+        print(f"| {row['run']} | {row['epoch']} | | raising share of the newest 10% of episodes | "
+              f"{row['raising share, newest 10% of episodes']:.3f} | | |")
         if "mean priority moving / still" in row:
             moving, still = row["mean priority moving / still"]
             print(f"| {row['run']} | {row['epoch']} | | mean priority moving / still | {moving:.3f} / {still:.3f} | "
