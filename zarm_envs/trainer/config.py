@@ -84,6 +84,9 @@ class TrainConfig:
     """HER goal selection: future (t+1..T of the same episode), final (T) or episode (1..T)."""
     her_k: float = 4.0
     """HER ratio k: a sample is relabelled with probability 1 - 1/(1+k) (k = 4 -> 0.8)."""
+    her_next_goal_terminal: bool = False
+    """Treat a sample relabelled with the very next achieved goal as terminal: its target is its reward (0), with
+    no bootstrap, as DRLib's HER does. Off = baselines: every sample bootstraps (time limits are not terminal)."""
     alpha: float = -1.0
     """Priority exponent; -1 = default (0.6 for both prioritizations, the seed paper's best value)."""
     beta0: float = 0.4

@@ -2,8 +2,9 @@
 
 Storage is by whole episodes of fixed length T: ``obs`` and ``ag`` hold T + 1 entries (the last one is the
 observation after the final step), ``g`` and ``actions`` hold T. Transition (slot e, step t) has the flat
-index ``e * T + t``; the prioritizers work on these indices. Time-limit ends are never terminal: every
-stored transition bootstraps, so no ``done`` is stored at all.
+index ``e * T + t``; the prioritizers work on these indices. Time-limit ends are never terminal, so no ``done``
+is stored at all: every transition bootstraps, except, when asked for (DRLib's variant), a relabelled one whose
+goal is the very next achieved goal, which a batch then marks ``terminal``.
 """
 
 from __future__ import annotations
@@ -34,6 +35,9 @@ class Batch:
     """True where the goal was replaced by an achieved goal."""
     future_t: np.ndarray
     """Index into the episode's achieved goals that supplied the goal (-1 where not relabelled)."""
+    terminal: np.ndarray | None = None
+    """1.0 where the target must not bootstrap (see ``HerSampler``'s next_goal_terminal), else 0.0; None when
+    no row is ever terminal."""
 
 
 class EpisodeReplay:
@@ -121,9 +125,13 @@ class HerSampler:
         strategy: ``future`` (goal = achieved goal at a step in t+1..T, the next one included), ``final``
             (step T) or ``episode`` (any step in 1..T).
         k: Relabel ratio; a sample is relabelled with probability ``1 - 1 / (1 + k)``.
+        next_goal_terminal: Mark a sample terminal when its goal was relabelled to the achieved goal of the very
+            next step (``future_t == t + 1``, reward 0), so its target is the reward alone, as DRLib's HER does.
+            Off (the default, as baselines), every sample bootstraps.
     """
 
-    def __init__(self, replay: EpisodeReplay, reward_fn: RewardFn, strategy: str = "future", k: float = 4.0) -> None:
+    def __init__(self, replay: EpisodeReplay, reward_fn: RewardFn, strategy: str = "future", k: float = 4.0,
+                 next_goal_terminal: bool = False) -> None:
         if strategy not in ("future", "final", "episode"):
             raise ReplayError(f"unknown HER strategy {strategy!r}; choose one of future, final, episode")
         if k < 0:
@@ -132,6 +140,7 @@ class HerSampler:
         self.reward_fn = reward_fn
         self.strategy = strategy
         self.relabel_prob = 1.0 - 1.0 / (1.0 + k)
+        self.next_goal_terminal = bool(next_goal_terminal)
 
     def goal_steps(self, t: np.ndarray, rng: np.random.Generator) -> np.ndarray:
         """For transitions at steps ``t``, the step in [1, T] whose achieved goal becomes the new goal."""
@@ -155,5 +164,6 @@ class HerSampler:
         goal[relabel] = rp.ag[ep[relabel], future_t[relabel]]
         next_ag = rp.ag[ep, t + 1]
         reward = np.asarray(self.reward_fn(next_ag, goal), dtype=np.float32).reshape(-1)
+        terminal = (future_t == t + 1).astype(np.float32) if self.next_goal_terminal else None
         return Batch(obs=rp.obs[ep, t], next_obs=rp.obs[ep, t + 1], goal=goal, action=rp.actions[ep, t],
-                     reward=reward, indices=indices, relabelled=relabel, future_t=future_t)
+                     reward=reward, indices=indices, relabelled=relabel, future_t=future_t, terminal=terminal)

@@ -39,8 +39,10 @@ class Agent(ABC):
 
     @abstractmethod
     def update(self, x: torch.Tensor, action: torch.Tensor, reward: torch.Tensor, next_x: torch.Tensor,
-               weight: torch.Tensor) -> tuple[np.ndarray, dict[str, float]]:
-        """One gradient step; returns |TD error| per sample (for priorities) and scalar metrics."""
+               weight: torch.Tensor, terminal: torch.Tensor | None = None) -> tuple[np.ndarray, dict[str, float]]:
+        """One gradient step; returns |TD error| per sample (for priorities) and scalar metrics.
+
+        ``terminal`` (1.0 = do not bootstrap) may be None: then every sample bootstraps."""
 
     def update_targets(self) -> None:
         """Polyak-average every (online, target) pair (one fused multiply and add over all tensors)."""
@@ -66,6 +68,12 @@ class Agent(ABC):
         """(online, target) network pairs."""
 
     # --- shared helpers --------------------------------------------------------------------------------
+    def td_target(self, reward: torch.Tensor, next_value: torch.Tensor, terminal: torch.Tensor | None) -> torch.Tensor:
+        """y = clip(r + gamma (1 - terminal) V'), with V' the next state's target value."""
+        if terminal is None:
+            return self.clip_target(reward + self.gamma * next_value)
+        return self.clip_target(reward + self.gamma * (1.0 - terminal) * next_value)
+
     def clip_target(self, y: torch.Tensor) -> torch.Tensor:
         """Clip a TD target to the possible returns of a -1/0 reward: [-1/(1-gamma), 0]."""
         return y.clamp(-self.clip_return, 0.0)
