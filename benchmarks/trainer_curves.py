@@ -1,4 +1,4 @@
-"""Learning curves, uniform HER vs PHER (rank), and epochs to convergence under a declared criterion.
+r"""Learning curves, uniform HER vs PHER (rank), and epochs to convergence under a declared criterion.
 
 Runs every (env, algo, replay, seed) job round-robin one epoch at a time (each job resumes from its own
 checkpoint), so a run cut short by --time-budget-s leaves every job at the same epoch (within one) and the
@@ -18,6 +18,8 @@ crossing (unsmoothed seed mean) is reported too. A run that stopped before that 
     python benchmarks/trainer_curves.py --envs zarm_envs/FetchPickAndPlace-v0 --algos td3 --seeds 0 1 --epochs 150
     python benchmarks/trainer_curves.py --envs zarm_envs/FetchPush-v0 --algos ddpg --seeds 0 --epochs 150 \
         --set target_update=update polyak=0.99 lr_critic=0.002 buffer_size=204000 --out out/drlib_recipe
+    python benchmarks/trainer_curves.py --envs zarm_envs/FetchPickAndPlace-v0 --algos td3 --seeds 0 --epochs 250 \
+        --preset drlib --out out/pnp_drlib      # DRLib's HER-TD3 settings (zarm-train --preset drlib)
     python benchmarks/trainer_curves.py --summarize out/curves      # table + curves.png from the CSV only
     python benchmarks/trainer_curves.py --summarize a.csv b/ --max-epoch 50 --plot ab.png   # merged runs
     python benchmarks/trainer_curves.py --summarize old.csv "beta annealed=new/" --only-replays pher-rank
@@ -338,6 +340,8 @@ def main() -> None:
     parser.add_argument("--out", default="out/curves")
     parser.add_argument("--set", nargs="+", default=[], metavar="FIELD=VALUE",
                         help="TrainConfig overrides for every new job, e.g. --set target_update=update polyak=0.99")
+    parser.add_argument("--preset", metavar="NAME", default=None,
+                        help="start every new job from this zarm-train preset (e.g. drlib); --set values win")
     parser.add_argument("--summarize", metavar="OUT", nargs="+", default=None,
                         help="only print the table for OUT/curves.csv (and write OUT/curves.png); several OUTs "
                              "(folders or CSV files) are merged, plotted only with --plot. TAG=OUT shows the "
@@ -381,9 +385,12 @@ def main() -> None:
         return
 
     from zarm_envs.trainer import TrainConfig
+    from zarm_envs.trainer.config import PRESETS
     from zarm_envs.trainer.loop import config_for_resume, train
 
-    overrides = config_overrides(args.set)
+    if args.preset is not None and args.preset not in PRESETS:
+        sys.exit(f"--preset {args.preset!r}: unknown preset; choose one of {', '.join(PRESETS)}")
+    overrides = (dict(PRESETS[args.preset]) if args.preset else {}) | config_overrides(args.set)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     claim_folder(out)

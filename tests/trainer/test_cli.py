@@ -83,6 +83,7 @@ def test_ctrl_c_saves_a_checkpoint_and_exits_130(tmp_path):
     (["--env-kwargs", "no_such_option=1"], "rejected the keyword arguments {'no_such_option': 1}"),
     (["--env-kwargs", "render_mode=rgb_array"], "env_kwargs may not set render_mode"),
     (["--env-kwargs", "real_time"], "expected KEY=VALUE with KEY a keyword name, got 'real_time'"),
+    (["--preset", "baselines2"], "unknown preset 'baselines2'; choose one of drlib"),
     pytest.param(["--device", "cuda"], "device 'cuda' requested but torch sees no CUDA device",
                  marks=pytest.mark.skipif(_HAS_CUDA, reason="this machine has a CUDA device")),
 ])
@@ -90,6 +91,23 @@ def test_bad_arguments_name_the_value(tmp_path, args, message):
     out = run(train_cmd(*SMALL, "--epochs", "1", "--run-dir", str(tmp_path), *args))
     assert out.returncode == 2
     assert message in out.stderr
+
+
+def test_a_preset_sets_its_fields_flags_beside_it_win_and_resume_refuses_it(tmp_path):
+    from zarm_envs.trainer import checkpoint
+    from zarm_envs.trainer.config import PRESETS
+
+    out = run(train_cmd(*SMALL, "--preset", "drlib", "--polyak", "0.9", "--epochs", "1", "--run-dir", str(tmp_path),
+                        "--no-tensorboard"))
+    assert out.returncode == 0, out.stderr
+    stored = checkpoint.load(tmp_path)["config"]
+    given_beside = {"hidden", "buffer_size", "polyak"}  # SMALL sets the first two
+    for key, value in PRESETS["drlib"].items():
+        if key not in given_beside:
+            assert (tuple(stored[key]) if isinstance(value, tuple) else stored[key]) == value, key
+    assert stored["polyak"] == 0.9 and tuple(stored["hidden"]) == (32, 32) and stored["buffer_size"] == 2000
+    again = run(train_cmd("--resume", str(tmp_path), "--preset", "drlib", "--epochs", "2"))
+    assert again.returncode == 2 and "--preset drlib applies to a new run only" in again.stderr
 
 
 def test_module_colon_id_imports_the_module_first(tmp_path):

@@ -33,3 +33,21 @@ def test_the_defaults_and_the_documented_sentinels_are_accepted():
     TrainConfig().validate()
     TrainConfig(random_eps=-1, alpha=-1).validate()
     TrainConfig(random_eps=0.0, alpha=0.0, stop_success=0.9, td3_noise_clip=0.0, action_l2=0.0).validate()
+
+
+def test_every_preset_names_fields_with_valid_values_and_differs_from_the_defaults():
+    import dataclasses
+
+    from zarm_envs.trainer.config import PRESETS, preset_values
+
+    names = {f.name for f in dataclasses.fields(TrainConfig)}
+    defaults = dataclasses.asdict(TrainConfig())
+    for name in PRESETS:
+        values = preset_values(name)
+        assert set(values) <= names, name
+        TrainConfig(**values).validate()
+        assert all(defaults[key] != value for key, value in values.items()), name  # no field restates a default
+        values.clear()
+        assert PRESETS[name], "preset_values must return a copy"
+    with pytest.raises(ConfigError, match="unknown preset 'nope'; choose one of drlib"):
+        preset_values("nope")

@@ -11,8 +11,8 @@ from pathlib import Path
 from typing import Any
 
 from zarm_envs.errors import ZArmEnvsError
-from zarm_envs.trainer.config import TrainConfig, field_docs
-from zarm_envs.trainer.errors import TrainerError
+from zarm_envs.trainer.config import PRESETS, TrainConfig, field_docs, preset_values
+from zarm_envs.trainer.errors import ConfigError, TrainerError
 
 
 def parse_keyword(text: str) -> tuple[str, Any]:
@@ -24,6 +24,18 @@ def parse_keyword(text: str) -> tuple[str, Any]:
         return key, ast.literal_eval(value)
     except (ValueError, SyntaxError):
         return key, value
+
+
+def _describe(values: dict[str, Any]) -> str:
+    """Field values as the flags that set them, e.g. ``--polyak 0.995 --hidden 400 300``."""
+    flags = []
+    for key, value in values.items():
+        flag = "--" + key.replace("_", "-")
+        if isinstance(value, bool):
+            flags.append(flag if value else "--no-" + flag[2:])
+        else:
+            flags.append(f"{flag} {' '.join(map(str, value)) if isinstance(value, tuple) else value}")
+    return " ".join(flags)
 
 
 def _train_parser() -> argparse.ArgumentParser:
@@ -47,6 +59,9 @@ def _train_parser() -> argparse.ArgumentParser:
             parser.add_argument(flag, type=parse_keyword, nargs="+", metavar="KEY=VALUE", **kwargs)
         else:
             parser.add_argument(flag, type=type(default), **kwargs)
+    parser.add_argument("--preset", metavar="NAME", default=None,
+                        help=f"start a new run from a named group of settings ({', '.join(PRESETS)}); flags given "
+                             f"beside it win (drlib: {_describe(PRESETS['drlib'])})")
     parser.add_argument("--resume", metavar="RUN_DIR_OR_CHECKPOINT", default=None,
                         help="continue a run from its checkpoint (the stored config is used; only --epochs, "
                              "--device, --torch-threads, --precision, --progress-bar, --tensorboard, --run-dir, "
@@ -63,6 +78,7 @@ def train_main(argv: list[str] | None = None) -> int:
     args = vars(_train_parser().parse_args(argv))
     resume = args.pop("resume")
     overwrite = args.pop("overwrite")
+    preset = args.pop("preset")
     if "hidden" in args:
         args["hidden"] = tuple(args["hidden"])
     if "env_kwargs" in args:
@@ -70,6 +86,11 @@ def train_main(argv: list[str] | None = None) -> int:
     from zarm_envs.trainer.loop import config_for_resume, convergence_line, train
 
     try:
+        if resume is not None and preset is not None:
+            raise ConfigError(f"--preset {preset} applies to a new run only; a resumed run keeps the config stored "
+                              f"in its checkpoint")
+        if preset is not None:
+            args = preset_values(preset) | args
         if resume is not None:
             cfg, payload = config_for_resume(resume, args)
             print(f"resuming {cfg.run_dir} at epoch {payload['progress']['epoch']} cycle {payload['progress']['cycle']}")

@@ -20,6 +20,22 @@ PRECISIONS = ("fp32", "bf16")
 TARGET_UPDATES = ("cycle", "update")
 INITS = ("torch", "glorot")
 
+PRESETS: dict[str, dict[str, Any]] = {
+    "drlib": {
+        "her_next_goal_terminal": True,
+        "target_update": "update",
+        "polyak": 0.995,
+        "buffer_size": 204_000,
+        "lr_critic": 2e-3,
+        "hidden": (400, 300),
+        "init": "glorot",
+    },
+}
+"""Named groups of field values a new run can start from (`zarm-train --preset NAME`); flags given beside it
+win. ``drlib``: the settings of DRLib's single-worker HER-TD3 that differ from our defaults (next-goal
+relabels terminal, per-update polyak 0.995, a buffer of the last 4,080 episodes, critic lr 2e-3, 400-300
+Glorot-initialised MLPs); on PickAndPlace TD3 it learns much sooner than the defaults (trainer README)."""
+
 
 @dataclass
 class TrainConfig:
@@ -194,6 +210,13 @@ class TrainConfig:
         if self.precision not in PRECISIONS:
             raise ConfigError(f"unknown precision {self.precision!r}; choose one of {', '.join(PRECISIONS)}")
         return self
+
+
+def preset_values(name: str) -> dict[str, Any]:
+    """The field values of preset `name` (a copy); raises `ConfigError` naming an unknown preset."""
+    if name not in PRESETS:
+        raise ConfigError(f"unknown preset {name!r}; choose one of {', '.join(PRESETS)}")
+    return dict(PRESETS[name])
 
 
 @cache
