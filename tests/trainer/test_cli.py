@@ -110,6 +110,17 @@ def test_a_preset_sets_its_fields_flags_beside_it_win_and_resume_refuses_it(tmp_
     assert again.returncode == 2 and "--preset drlib applies to a new run only" in again.stderr
 
 
+def test_the_preset_help_spells_flags_that_set_the_preset_values():
+    from zarm_envs.trainer.cli import _describe, _train_parser
+    from zarm_envs.trainer.config import PRESETS
+
+    for name, values in PRESETS.items():
+        parsed = vars(_train_parser().parse_args(_describe(values).split()))
+        parsed = {k: tuple(v) if isinstance(v, list) else v for k, v in parsed.items()
+                  if k not in ("resume", "overwrite", "preset")}
+        assert parsed == values, name
+
+
 def test_module_colon_id_imports_the_module_first(tmp_path):
     out = run(train_cmd(*SMALL, "--env", "zarm_envs:zarm_envs/FetchReach-v0", "--epochs", "1",
                         "--updates-per-cycle", "0", "--run-dir", str(tmp_path), "--no-tensorboard"))
