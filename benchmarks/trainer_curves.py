@@ -385,12 +385,14 @@ def main() -> None:
         return
 
     from zarm_envs.trainer import TrainConfig
-    from zarm_envs.trainer.config import PRESETS
+    from zarm_envs.trainer.config import preset_values
+    from zarm_envs.trainer.errors import ConfigError
     from zarm_envs.trainer.loop import config_for_resume, train
 
-    if args.preset is not None and args.preset not in PRESETS:
-        sys.exit(f"--preset {args.preset!r}: unknown preset; choose one of {', '.join(PRESETS)}")
-    overrides = (dict(PRESETS[args.preset]) if args.preset else {}) | config_overrides(args.set)
+    try:
+        overrides = (preset_values(args.preset) if args.preset else {}) | config_overrides(args.set)
+    except ConfigError as exc:
+        sys.exit(f"--preset: {exc}")
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     claim_folder(out)
