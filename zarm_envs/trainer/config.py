@@ -34,8 +34,8 @@ PRESETS: dict[str, dict[str, Any]] = {
 """Named groups of field values a new run can start from (`zarm-train --preset NAME`); flags given beside it
 win. ``drlib``: the settings of DRLib's single-worker HER-TD3 that differ from our defaults (next-goal
 relabels terminal, per-update polyak 0.995, a buffer of the last 4,080 episodes, critic lr 2e-3, 400-300
-Glorot-initialised MLPs); on PickAndPlace TD3 PHER-rank converges at epochs 176 and 187 (two seeds) and HER
-at 217 (one seed), where the defaults did not by 360 (trainer README)."""
+Glorot-initialised MLPs); on PickAndPlace TD3 PHER-rank converges at epochs 176, 187 and 178 (three seeds) and
+HER at 226 and 217 (two seeds), where the defaults did not by 360 (trainer README)."""
 
 
 @dataclass
