@@ -99,10 +99,10 @@ def seed_convergence(rows: list[dict]) -> dict[tuple, dict[int, tuple[int, bool]
     return out
 
 
-def logrank_permutation(treated: list[tuple[int, bool]], baseline: list[tuple[int, bool]]) -> tuple[float, float]:
-    """Log-rank statistic of `treated` against `baseline` (positive: treated converges earlier) and its exact
-    one-sided permutation p-value: the share of all ways to split the pooled seeds into groups of these sizes
-    whose statistic is at least as large. Exact for few seeds, where the asymptotic p-value is not."""
+def logrank_splits(treated: list[tuple[int, bool]], baseline: list[tuple[int, bool]]) -> tuple[float, list[float]]:
+    """Log-rank statistic of `treated` against `baseline` (positive: treated converges earlier), and the same
+    statistic for every way to split the pooled seeds into groups of these sizes (the permutation
+    distribution). Empty when no seed converged: then the test has nothing to rank."""
     from itertools import combinations
 
     from scipy.stats import CensoredData, logrank
@@ -117,27 +117,67 @@ def logrank_permutation(treated: list[tuple[int, bool]], baseline: list[tuple[in
         return float(logrank(data(group), data(rest)).statistic)
 
     if not any(converged for _, converged in pooled):
-        return float("nan"), 1.0
+        return float("nan"), []
     observed = statistic(tuple(range(len(treated))))
-    splits = [statistic(group) for group in combinations(range(len(pooled)), len(treated))]
-    return observed, sum(s >= observed - 1e-12 for s in splits) / len(splits)
+    return observed, [statistic(group) for group in combinations(range(len(pooled)), len(treated))]
+
+
+def permutation_p(observed: float, splits: list[float]) -> float:
+    """Exact one-sided p-value: the share of the splits whose statistic is at least the observed one (1.0
+    without splits). Exact for few seeds, where the asymptotic p-value is not."""
+    return sum(s >= observed - 1e-12 for s in splits) / len(splits) if splits else 1.0
+
+
+def logrank_permutation(treated: list[tuple[int, bool]], baseline: list[tuple[int, bool]]) -> tuple[float, float]:
+    """Log-rank statistic of `treated` against `baseline` (positive: treated converges earlier) and its exact
+    one-sided permutation p-value (`logrank_splits`, `permutation_p`)."""
+    observed, splits = logrank_splits(treated, baseline)
+    return observed, permutation_p(observed, splits)
+
+
+MAX_STRATIFIED_SPLITS = 5_000_000
+
+
+def stratified_permutation(strata: list[tuple[float, list[float]]]) -> tuple[float, float]:
+    """Exact one-sided p-value over several strata (e.g. Push DDPG, Push TD3, PickAndPlace TD3): the statistic
+    is the sum of the strata's log-rank z, and the seeds are permuted within each stratum only, never across.
+    `strata` holds each stratum's (observed, splits) from `logrank_splits`; strata without splits are skipped."""
+    import numpy as np
+
+    strata = [(obs, splits) for obs, splits in strata if splits]
+    if not strata:
+        return float("nan"), 1.0
+    total = int(np.prod([len(splits) for _, splits in strata], dtype=np.float64))
+    if total > MAX_STRATIFIED_SPLITS:
+        raise SystemExit(f"--compare: {total} within-stratum permutations over {len(strata)} strata is more than "
+                         f"{MAX_STRATIFIED_SPLITS}; compare fewer strata at a time")
+    sums = np.zeros(1)
+    for _, splits in strata:
+        sums = (sums[:, None] + np.asarray(splits)[None, :]).ravel()
+    observed = sum(obs for obs, _ in strata)
+    return observed, float(np.mean(sums >= observed - 1e-9))
 
 
 def compare_replays(rows: list[dict], baseline: str, treated: str) -> list[dict]:
     """Per (env, algo): each seed's epochs to MA5 >= 0.9 that stays for both replays (">N": not by its last
-    epoch N), how many converged, and the exact permutation log-rank p-value that `treated` converges earlier."""
+    epoch N), how many converged, and the exact permutation log-rank p-value that `treated` converges earlier.
+    With two or more (env, algo) strata, a last line pools them (`stratified_permutation`)."""
     conv = seed_convergence(rows)
     replays = sorted({replay for _, _, replay in conv})
     for name in (baseline, treated):
         if name not in replays:
             raise SystemExit(f"--compare: no rows have replay {name!r}; the inputs have {replays} "
                              "(a TAG=OUT input renames its prioritized replays to 'NAME [TAG]')")
-    out = []
+    out, strata, counts = [], [], [0, 0, 0, 0]
     for env, algo in sorted({(e, a) for e, a, _ in conv}):
         a, b = conv.get((env, algo, treated)), conv.get((env, algo, baseline))
         if not a or not b:
             continue
-        stat, p = logrank_permutation([a[s] for s in sorted(a)], [b[s] for s in sorted(b)])
+        stat, splits = logrank_splits([a[s] for s in sorted(a)], [b[s] for s in sorted(b)])
+        p = permutation_p(stat, splits)
+        strata.append((stat, splits))
+        counts = [counts[0] + sum(c for _, c in a.values()), counts[1] + len(a),
+                  counts[2] + sum(c for _, c in b.values()), counts[3] + len(b)]
 
         def times(group):
             return " ".join(f"s{s}:{t}" if c else f"s{s}:>{t}" for s, (t, c) in sorted(group.items()))
@@ -145,6 +185,12 @@ def compare_replays(rows: list[dict], baseline: str, treated: str) -> list[dict]
                     f"{baseline} epochs to MA5 0.9 stays": times(b),
                     "converged": f"{sum(c for _, c in a.values())}/{len(a)} vs {sum(c for _, c in b.values())}/{len(b)}",
                     "logrank z": round(stat, 2), "exact one-sided p": round(p, 3)})
+    if len(out) >= 2:
+        stat, p = stratified_permutation(strata)
+        out.append({"env": f"all {len(out)} (stratified)", "algo": "-", f"{treated} epochs to MA5 0.9 stays": "-",
+                    f"{baseline} epochs to MA5 0.9 stays": "-",
+                    "converged": f"{counts[0]}/{counts[1]} vs {counts[2]}/{counts[3]}",
+                    "logrank z": f"{stat:.2f} (sum)", "exact one-sided p": f"{p:.2g}"})
     return out
 
 
@@ -358,7 +404,9 @@ def main() -> None:
     parser.add_argument("--plot", default=None, help="with --summarize: where to write the PNG")
     parser.add_argument("--compare", nargs=2, metavar=("BASELINE", "TREATED"), default=None,
                         help="with --summarize: per-seed epochs to MA5 >= 0.9 that stays, and an exact permutation "
-                             "log-rank test that TREATED converges earlier than BASELINE (e.g. --compare her pher-rank)")
+                             "log-rank test that TREATED converges earlier than BASELINE (e.g. --compare her pher-rank); "
+                             "with several (env, algo) strata also a stratified test over all of them (the z summed, "
+                             "seeds permuted within each stratum)")
     parser.add_argument("--per-seed", action="store_true",
                         help="with --summarize: also print one line per seed (its own MA5 crossings, best MA5, "
                              "mean of its last 10 epochs)")

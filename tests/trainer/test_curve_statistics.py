@@ -50,6 +50,31 @@ def test_compare_replays_reports_times_counts_and_p():
     assert line["exact one-sided p"] == pytest.approx(1 / 6, abs=1e-3)
 
 
+def test_stratified_p_permutes_within_strata_only():
+    # Two strata, each with its observed split the unique most extreme of 6: pooled p = 1 / (6 * 6).
+    best = curves.logrank_splits([(10, True), (20, True)], [(50, False), (50, False)])
+    _stat, p = curves.stratified_permutation([best, best])
+    assert p == pytest.approx(1 / 36)
+    # One stratum alone gives its own p; a stratum without converged seeds adds nothing.
+    empty = curves.logrank_splits([(50, False)], [(50, False)])
+    assert curves.stratified_permutation([best, empty])[1] == pytest.approx(1 / 6)
+    # A stratum that points the other way weakens the pooled evidence.
+    worst = curves.logrank_splits([(50, False), (50, False)], [(10, True), (20, True)])
+    assert curves.stratified_permutation([best, worst])[1] > 0.3
+
+
+def test_compare_adds_a_stratified_line_for_several_strata():
+    rows = []
+    for env in ("A", "B"):
+        for r in (_rows("pher", 0, [0.0] * 3 + [1.0] * 9) + _rows("pher", 1, [0.0] * 4 + [1.0] * 8)
+                  + _rows("her", 0, [0.0] * 12) + _rows("her", 1, [0.2] * 12)):
+            rows.append(r | {"env": env})
+    *per_env, pooled = curves.compare_replays(rows, "her", "pher")
+    assert [line["env"] for line in per_env] == ["A", "B"]
+    assert pooled["converged"] == "4/4 vs 0/4"
+    assert float(pooled["exact one-sided p"]) == pytest.approx(1 / 36, rel=1e-2)
+
+
 def test_compare_names_the_missing_replay_and_the_ones_present():
     rows = _rows("pher-rank [fixed]", 0, [1.0] * 6) + _rows("her", 0, [0.0] * 6)
     with pytest.raises(SystemExit, match=r"'pher-rank'.*'pher-rank \[fixed\]'"):
