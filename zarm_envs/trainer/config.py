@@ -35,7 +35,7 @@ PRESETS: dict[str, dict[str, Any]] = {
 win. ``drlib``: the settings of DRLib's single-worker HER-TD3 that differ from our defaults (next-goal
 relabels terminal, per-update polyak 0.995, a buffer of the last 4,080 episodes, critic lr 2e-3, 400-300
 Glorot-initialised MLPs); on PickAndPlace TD3 PHER-rank converges at epochs 176, 187 and 178 (three seeds) and
-HER at 226 and 217 (two seeds), where the defaults did not by 360 (trainer README)."""
+HER at 226 and 217 (a third seed not by 189), where the defaults did not by 360 (trainer README)."""
 
 
 @dataclass
