@@ -168,7 +168,11 @@ def compare_replays(rows: list[dict], baseline: str, treated: str) -> list[dict]
         if name not in replays:
             raise SystemExit(f"--compare: no rows have replay {name!r}; the inputs have {replays} "
                              "(a TAG=OUT input renames its prioritized replays to 'NAME [TAG]')")
-    out, strata, counts = [], [], [0, 0, 0, 0]
+    out, strata, pairs = [], [], []
+
+    def converged(seeds: list[tuple[int, bool]]) -> str:
+        return f"{sum(c for _, c in seeds)}/{len(seeds)}"
+
     for env, algo in sorted({(e, a) for e, a, _ in conv}):
         a, b = conv.get((env, algo, treated)), conv.get((env, algo, baseline))
         if not a or not b:
@@ -176,20 +180,20 @@ def compare_replays(rows: list[dict], baseline: str, treated: str) -> list[dict]
         stat, splits = logrank_splits([a[s] for s in sorted(a)], [b[s] for s in sorted(b)])
         p = permutation_p(stat, splits)
         strata.append((stat, splits))
-        counts = [counts[0] + sum(c for _, c in a.values()), counts[1] + len(a),
-                  counts[2] + sum(c for _, c in b.values()), counts[3] + len(b)]
+        pairs.append((a, b))
 
         def times(group):
             return " ".join(f"s{s}:{t}" if c else f"s{s}:>{t}" for s, (t, c) in sorted(group.items()))
         out.append({"env": env, "algo": algo, f"{treated} epochs to MA5 0.9 stays": times(a),
                     f"{baseline} epochs to MA5 0.9 stays": times(b),
-                    "converged": f"{sum(c for _, c in a.values())}/{len(a)} vs {sum(c for _, c in b.values())}/{len(b)}",
+                    "converged": f"{converged(list(a.values()))} vs {converged(list(b.values()))}",
                     "logrank z": round(stat, 2), "exact one-sided p": round(p, 3)})
     if len(out) >= 2:
         stat, p = stratified_permutation(strata)
         out.append({"env": f"all {len(out)} (stratified)", "algo": "-", f"{treated} epochs to MA5 0.9 stays": "-",
                     f"{baseline} epochs to MA5 0.9 stays": "-",
-                    "converged": f"{counts[0]}/{counts[1]} vs {counts[2]}/{counts[3]}",
+                    "converged": f"{converged([v for a, _ in pairs for v in a.values()])} vs "
+                                 f"{converged([v for _, b in pairs for v in b.values()])}",
                     "logrank z": f"{stat:.2f} (sum)", "exact one-sided p": f"{p:.2g}"})
     return out
 
