@@ -36,8 +36,9 @@ def scripted_success(env_id: str, episodes: int) -> float:
     return successes / episodes
 
 
-def step_tracking(n: int) -> dict[str, np.ndarray]:
-    env = gym.make("ZArmReach-v0").unwrapped
+def step_tracking(n: int, env_id: str = "ZArmReach-v0") -> dict[str, np.ndarray]:
+    """IK error and TCP error [mm] after one and two control steps, for ``n`` random 5 cm steps from rest."""
+    env = gym.make(env_id).unwrapped
     env.reset(seed=0)
     robot, data = env.robot, env.data
     rng = np.random.default_rng(0)

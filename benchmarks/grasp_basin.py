@@ -1,0 +1,144 @@
+"""How forgiving is each PickAndPlace env's grasp? Close the gripper off the cube's centre, lift, count what holds.
+
+    python benchmarks/grasp_basin.py [--envs ID ...] [--seeds 20] [--offsets-cm -2 -1 0 1 2] [--lift-speeds 0.4 0.66 1]
+
+A learning policy rarely closes the fingers exactly around the cube's centre. If one env held the cube only
+when the grip point is within a few millimetres of it, lifting would be rarer in its replay buffer and
+PickAndPlace slower to learn there. For each reset seed and each offset (dx, dy, dz) of the grip point from the
+cube's centre, a scripted sequence opens the gripper above the offset point, comes down to it, closes for
+5 steps, lifts 8 cm at the given speed (|action| per axis; 1 = 5 cm per step) and waits 5 steps. The cube counts
+as held if it is then more than 5 cm above its rest height and within 3 cm of the grip point. The script also
+reports how often the open fingers moved the cube by more than 5 mm on the way down (they touched it), how
+many of the lost cubes tilted by more than 30 degrees at some step after the fingers closed (they pivoted
+out between the pads rather than slid straight down), and what share of 200 episodes of uniform random actions raise the cube by more than 2 cm (the
+lifting data that exploration alone gives the buffer).
+"""
+
+from __future__ import annotations
+
+import argparse
+import itertools
+import sys
+from pathlib import Path
+
+import gymnasium as gym
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+import zarm_envs  # noqa: F401
+
+GAIN = 1.0 / 0.03
+"""Action per metre of position error (as `zarm_envs.scripted`): full speed beyond 3 cm."""
+LIFT = 0.08
+HELD_HEIGHT = 0.05
+HELD_DISTANCE = 0.03
+TOUCHED = 0.005
+RANDOM_LIFT = 0.02
+TILTED_DEG = 30.0
+
+
+def cube_tilt_deg(env: gym.Env) -> float:
+    """Angle [deg] between the cube's z axis and the world's z axis."""
+    model, data = env.unwrapped.model, env.unwrapped.data
+    ids = [b for b in range(model.nbody) if model.body(b).name.split("/")[-1] == "cube"]
+    if len(ids) != 1:
+        raise ValueError(f"expected one body named cube, found {len(ids)}")
+    return float(np.degrees(np.arccos(np.clip(data.xmat[ids[0]][8], -1.0, 1.0))))
+
+
+def move(grip: np.ndarray, target: np.ndarray, gripper: float, speed: float = 1.0) -> np.ndarray:
+    """A Fetch-layout action towards ``target`` with per-axis speed at most ``speed``."""
+    return np.array([*np.clip((target - grip) * GAIN, -speed, speed), gripper], dtype=np.float32)
+
+
+def grasp_trial(env: gym.Env, seed: int, offset: np.ndarray, lift_speed: float) -> tuple[bool, bool, bool]:
+    """(held after the lift, cube touched on the way down, lost and tilted) for one reset seed and grip offset [m]."""
+    obs, _ = env.reset(seed=seed)
+    rest = obs["observation"][3:6].copy()
+    point = rest + offset
+    tilts = [0.0]
+
+    def run(target: np.ndarray, gripper: float, steps: int, speed: float = 1.0, until: float = 0.0) -> None:
+        nonlocal obs
+        for _ in range(steps):
+            grip = obs["observation"][0:3]
+            if until and np.linalg.norm(target - grip) < until:
+                return
+            obs, *_ = env.step(move(grip, target, gripper, speed))
+            tilts.append(cube_tilt_deg(env))
+
+    run(point + [0.0, 0.0, 0.06], 1.0, 20, until=0.005)
+    run(point, 1.0, 10, until=0.003)
+    touched = bool(np.linalg.norm(obs["observation"][3:6] - rest) > TOUCHED)
+    del tilts[1:]
+    run(point, -1.0, 5)
+    run(point + [0.0, 0.0, LIFT], -1.0, int(np.ceil(LIFT / (0.05 * lift_speed))) + 2, speed=lift_speed)
+    run(point + [0.0, 0.0, LIFT], -1.0, 5)
+    o = obs["observation"]
+    held = bool(o[5] > rest[2] + HELD_HEIGHT and np.linalg.norm(o[3:6] - o[0:3]) < HELD_DISTANCE)
+    return held, touched, not held and max(tilts) > TILTED_DEG
+
+
+def random_lift_share(env: gym.Env, episodes: int) -> float:
+    """Share of episodes of uniform random actions (seeded) in which the cube rises by more than 2 cm."""
+    rng = np.random.default_rng(0)
+    lifted = 0
+    for seed in range(episodes):
+        obs, _ = env.reset(seed=seed)
+        rest_z, top = obs["observation"][5], -np.inf
+        for _ in range(env.spec.max_episode_steps or 50):
+            obs, *_ = env.step(rng.uniform(-1.0, 1.0, 4).astype(np.float32))
+            top = max(top, obs["observation"][5])
+        lifted += top > rest_z + RANDOM_LIFT
+    return lifted / episodes
+
+
+def basin(env_id: str, seeds: int, offsets_cm: list[float], lift_speeds: list[float]) -> dict:
+    """Held and touched shares per (lift speed, dx, dy, dz) offset, over ``seeds`` reset seeds."""
+    env = gym.make(env_id)
+    table = {}
+    for speed, dx, dy, dz in itertools.product(lift_speeds, offsets_cm, offsets_cm, (-1.0, 0.0, 1.0)):
+        offset = np.array([dx, dy, dz]) * 1e-2
+        results = np.array([grasp_trial(env, seed, offset, speed) for seed in range(seeds)])
+        table[speed, dx, dy, dz] = results.mean(axis=0)
+    return {"table": table, "random_lift": random_lift_share(env, 200)}
+
+
+def print_report(env_id: str, result: dict, offsets_cm: list[float], lift_speeds: list[float]) -> None:
+    """One held-share grid (dx rows, dy columns, mean over dz) per lift speed, and the summary shares."""
+    table = result["table"]
+    print(f"\n## {env_id}")
+    print(f"uniform random actions raise the cube > 2 cm in {result['random_lift']:.3f} of 200 episodes")
+    for speed in lift_speeds:
+        rows = {k: v for k, v in table.items() if k[0] == speed}
+        held = np.mean([v[0] for v in rows.values()])
+        touched = np.mean([v[1] for v in rows.values()])
+        lost = 1.0 - held
+        tilted = np.mean([v[2] for v in rows.values()]) / lost if lost > 0 else float("nan")
+        centre = np.mean([v[0] for k, v in rows.items() if k[1] == 0 and k[2] == 0])
+        print(f"\nlift speed {speed}: held {held:.3f} of all offsets (centre column dx = dy = 0: {centre:.3f}); "
+              f"cube touched on the way down {touched:.3f}; lost cubes that tilted > 30 deg after the close: {tilted:.2f}")
+        print("held share, mean over dz in {-1, 0, 1} cm; rows dx [cm], columns dy [cm]")
+        print("| dx \\ dy | " + " | ".join(f"{dy:+g}" for dy in offsets_cm) + " |")
+        print("|---" * (len(offsets_cm) + 1) + "|")
+        for dx in offsets_cm:
+            cells = [np.mean([rows[speed, dx, dy, dz][0] for dz in (-1.0, 0.0, 1.0)]) for dy in offsets_cm]
+            print(f"| {dx:+g} | " + " | ".join(f"{c:.2f}" for c in cells) + " |")
+        for dz in (-1.0, 0.0, 1.0):
+            print(f"  dz {dz:+g} cm: held {np.mean([v[0] for k, v in rows.items() if k[3] == dz]):.3f}")
+
+
+def main(argv: list[str] | None = None) -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--envs", nargs="+", default=["zarm_envs/FetchPickAndPlace-v0", "ZArmPickAndPlace-v0"])
+    parser.add_argument("--seeds", type=int, default=20)
+    parser.add_argument("--offsets-cm", type=float, nargs="+", default=[-2.0, -1.0, 0.0, 1.0, 2.0])
+    parser.add_argument("--lift-speeds", type=float, nargs="+", default=[0.4, 0.66, 1.0])
+    args = parser.parse_args(argv)
+    for env_id in args.envs:
+        print_report(env_id, basin(env_id, args.seeds, args.offsets_cm, args.lift_speeds), args.offsets_cm,
+                     args.lift_speeds)
+
+
+if __name__ == "__main__":
+    main()
