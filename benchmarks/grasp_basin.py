@@ -11,7 +11,8 @@ as held if it is then more than 5 cm above its rest height and within 3 cm of th
 reports how often the open fingers moved the cube by more than 5 mm on the way down (they touched it), how
 many of the lost cubes tilted by more than 30 degrees at some step after the fingers closed (they pivoted
 out between the pads rather than slid straight down), and what share of 200 episodes of uniform random actions raise the cube by more than 2 cm (the
-lifting data that exploration alone gives the buffer).
+lifting data that exploration alone gives the buffer), and how hard the grip point accelerates under those
+actions (per 2 ms physics substep; the cube must be carried through these accelerations).
 """
 
 from __future__ import annotations
@@ -22,6 +23,7 @@ import sys
 from pathlib import Path
 
 import gymnasium as gym
+import mujoco
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
@@ -93,6 +95,29 @@ def random_lift_share(env: gym.Env, episodes: int) -> float:
     return lifted / episodes
 
 
+def tcp_acceleration(env: gym.Env, episodes: int = 20) -> tuple[float, float]:
+    """Median and 99th percentile [m/s^2] of the grip point's acceleration, per physics substep, over seeded
+    episodes of uniform random actions (finite differences of its position, read by a MuJoCo control callback)."""
+    model = env.unwrapped.model
+    site = model.sensor_objid[model.sensor(env.unwrapped.robot.sensors.grip_pos).id]
+    positions: list[np.ndarray] = []
+    accelerations: list[np.ndarray] = []
+    rng = np.random.default_rng(1)
+    mujoco.set_mjcb_control(lambda m, d: positions.append(d.site_xpos[site].copy()))
+    try:
+        for seed in range(episodes):
+            env.reset(seed=seed)
+            positions.clear()
+            for _ in range(env.spec.max_episode_steps or 50):
+                env.step(rng.uniform(-1.0, 1.0, 4).astype(np.float32))
+            path = np.array(positions)
+            accelerations.append(np.linalg.norm(np.diff(path, 2, axis=0), axis=1) / model.opt.timestep**2)
+    finally:
+        mujoco.set_mjcb_control(None)
+    values = np.concatenate(accelerations)
+    return float(np.median(values)), float(np.percentile(values, 99))
+
+
 def basin(env_id: str, seeds: int, offsets_cm: list[float], lift_speeds: list[float]) -> dict:
     """Held and touched shares per (lift speed, dx, dy, dz) offset, over ``seeds`` reset seeds."""
     env = gym.make(env_id)
@@ -101,7 +126,7 @@ def basin(env_id: str, seeds: int, offsets_cm: list[float], lift_speeds: list[fl
         offset = np.array([dx, dy, dz]) * 1e-2
         results = np.array([grasp_trial(env, seed, offset, speed) for seed in range(seeds)])
         table[speed, dx, dy, dz] = results.mean(axis=0)
-    return {"table": table, "random_lift": random_lift_share(env, 200)}
+    return {"table": table, "random_lift": random_lift_share(env, 200), "acceleration": tcp_acceleration(env)}
 
 
 def print_report(env_id: str, result: dict, offsets_cm: list[float], lift_speeds: list[float]) -> None:
@@ -109,6 +134,9 @@ def print_report(env_id: str, result: dict, offsets_cm: list[float], lift_speeds
     table = result["table"]
     print(f"\n## {env_id}")
     print(f"uniform random actions raise the cube > 2 cm in {result['random_lift']:.3f} of 200 episodes")
+    median, p99 = result["acceleration"]
+    print(f"grip point acceleration per 2 ms substep under uniform random actions: median {median:.0f}, "
+          f"p99 {p99:.0f} m/s^2")
     for speed in lift_speeds:
         rows = {k: v for k, v in table.items() if k[0] == speed}
         held = np.mean([v[0] for v in rows.values()])
