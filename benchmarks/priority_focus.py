@@ -40,6 +40,23 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))  # this checkout
 from zarm_envs.trainer import checkpoint
 
 RAISE_CM = 2.0  # an episode in which the object rose this far above its start height "raises" it
+HELD_CM = 3.0  # object centre within this distance of the grip point: in the gripper
+FULL_SPEED = 0.9  # a step whose largest |action| component (x, y, z) is at least this moves at full speed
+
+
+def carrying(episode: dict) -> tuple[bool, bool, np.ndarray]:
+    """(the object was held aloft at some step, it left the gripper after that, the actions of the held steps).
+
+    Held aloft: more than RAISE_CM above its start height and within HELD_CM of the grip point (observation
+    entries 0:3 grip, 3:6 object, the Fetch layout). Lost: at a later step more than HELD_CM from the grip.
+    """
+    grip, cube = episode["obs"][:, 0:3], episode["obs"][:, 3:6]
+    near = np.linalg.norm(cube - grip, axis=1) < HELD_CM * 1e-2
+    held = near & (cube[:, 2] > cube[0, 2] + RAISE_CM * 1e-2)
+    if not held.any():
+        return False, False, np.empty((0, 4))
+    first = int(np.argmax(held))
+    return True, bool((~near[first:]).any()), episode["actions"][held[:-1]]
 
 
 def sampling_probability(payload: dict, n_transitions: int) -> tuple[np.ndarray, np.ndarray | None]:
@@ -88,8 +105,11 @@ def focus_report(payload: dict, move_mm: float, episode_cm: float) -> dict:
     return row
 
 
-def test_behaviour(payload: dict, n_episodes: int, episode_cm: float) -> dict:
-    """Object-moved share, success and met-at-reset share over ``n_episodes`` deterministic test episodes."""
+def test_behaviour(payload: dict, n_episodes: int, episode_cm: float, test_env: str | None = None) -> dict:
+    """Object-moved share, success and met-at-reset share over ``n_episodes`` deterministic test episodes.
+
+    With ``test_env`` the checkpoint's policy acts in that env (the same spaces) instead of its own.
+    """
     import os
 
     os.environ.setdefault("MUJOCO_GL", "egl")
@@ -103,7 +123,11 @@ def test_behaviour(payload: dict, n_episodes: int, episode_cm: float) -> dict:
     cfg = config_from_dict({**payload["config"], "tensorboard": False, "progress_bar": False})
     run = build_run(cfg)
     restore(run, payload)
-    moved, success, met, raised, high_goal = [], [], [], [], []
+    if test_env is not None:
+        from zarm_envs.trainer.envs import make_env
+
+        run.test_env = make_env(test_env, **cfg.env_kwargs)
+    moved, success, met, raised, high_goal, carried, lost, held_actions = [], [], [], [], [], [], [], []
     for i in range(n_episodes):
         episode, ok = rollout(run, run.test_env, seed_for(cfg.seed, TEST_STREAM, 10_000 + i), explore=False)
         ag, goal = episode["ag"], episode["g"][0]
@@ -112,11 +136,20 @@ def test_behaviour(payload: dict, n_episodes: int, episode_cm: float) -> dict:
         raised.append(ag[:, 2].max() - ag[0, 2] > RAISE_CM * 1e-2)
         high_goal.append(goal[2] - ag[0, 2] >= 0.05)  # out of reach of a push: the cube must be lifted
         success.append(ok)
+        was_held, was_lost, actions = carrying(episode)
+        carried.append(was_held)
+        if was_held:
+            lost.append(was_lost)
+        held_actions.append(actions)
     success, high_goal = np.array(success), np.array(high_goal)
+    held_actions = np.concatenate(held_actions)
     return {"moved": float(np.mean(moved)), "success": float(np.mean(success)), "met": float(np.mean(met)),
             "raised": float(np.mean(raised)), "high goals": int(high_goal.sum()),
             "success, low goal": float(success[~high_goal].mean()) if (~high_goal).any() else float("nan"),
-            "success, high goal": float(success[high_goal].mean()) if high_goal.any() else float("nan")}
+            "success, high goal": float(success[high_goal].mean()) if high_goal.any() else float("nan"),
+            "carried": float(np.mean(carried)), "lost after carrying": float(np.mean(lost)) if lost else float("nan"),
+            "full speed while held": float((np.abs(held_actions[:, :3]).max(axis=1) >= FULL_SPEED).mean())
+            if len(held_actions) else float("nan"), "held steps": len(held_actions)}
 
 
 def main() -> None:
@@ -125,6 +158,8 @@ def main() -> None:
     parser.add_argument("--move-mm", type=float, default=1.0, help="object displacement per step that counts as moving")
     parser.add_argument("--episode-cm", type=float, default=1.0, help="object displacement per episode that counts")
     parser.add_argument("--test-episodes", type=int, default=0, help="also run this many test episodes per run")
+    parser.add_argument("--test-env", default=None, metavar="ID",
+                        help="run the test episodes in this env (same spaces) instead of each run's own")
     args = parser.parse_args()
     print("| run | epoch | transitions | group | buffer share | sampling mass | focus |")
     print("|---|---|---|---|---|---|---|")
@@ -142,16 +177,22 @@ def main() -> None:
             print(f"| {row['run']} | {row['epoch']} | | mean priority moving / still | {moving:.3f} / {still:.3f} | "
                   f"| {moving / still:.2f}x |")
     if args.test_episodes:
-        print(f"\n{args.test_episodes} deterministic test episodes per run (reset seeds from test index 10,000):\n")
+        where = f" in {args.test_env}" if args.test_env else ""
+        print(f"\n{args.test_episodes} deterministic test episodes per run{where} (reset seeds from test index "
+              "10,000); carried: held aloft (> 2 cm up, within 3 cm of the grip) at some step; lost: of those, "
+              "the share that left the gripper later; full speed: held steps whose largest |action| is >= 0.9:\n")
         print(f"| run | epoch | object moved > {args.episode_cm:g} cm | object raised > 2 cm | success | "
-              "goal met at reset | success, goal < 5 cm above the object | success, goal >= 5 cm above (n) |")
-        print("|---|---|---|---|---|---|---|---|")
+              "goal met at reset | success, goal < 5 cm above the object | success, goal >= 5 cm above (n) | "
+              "carried | lost after carrying | full speed while held (held steps) |")
+        print("|---|---|---|---|---|---|---|---|---|---|---|")
         for payload in payloads:
             cfg = payload["config"]
-            b = test_behaviour(payload, args.test_episodes, args.episode_cm)
+            b = test_behaviour(payload, args.test_episodes, args.episode_cm, args.test_env)
             print(f"| {cfg['env']} {cfg['algo']} {cfg['replay']} s{cfg['seed']} | {payload['progress']['epoch']} | "
                   f"{b['moved']:.2f} | {b['raised']:.2f} | {b['success']:.2f} | {b['met']:.2f} | "
-                  f"{b['success, low goal']:.2f} | {b['success, high goal']:.2f} ({b['high goals']}) |")
+                  f"{b['success, low goal']:.2f} | {b['success, high goal']:.2f} ({b['high goals']}) | "
+                  f"{b['carried']:.2f} | {b['lost after carrying']:.2f} | {b['full speed while held']:.2f} "
+                  f"({b['held steps']}) |")
 
 
 if __name__ == "__main__":
