@@ -28,9 +28,8 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 import zarm_envs  # noqa: F401
+from zarm_envs.scripted import move_towards
 
-GAIN = 1.0 / 0.03
-"""Action per metre of position error (as `zarm_envs.scripted`): full speed beyond 3 cm."""
 LIFT = 0.08
 HELD_HEIGHT = 0.05
 HELD_DISTANCE = 0.03
@@ -48,11 +47,6 @@ def cube_tilt_deg(env: gym.Env) -> float:
     return float(np.degrees(np.arccos(np.clip(data.xmat[ids[0]][8], -1.0, 1.0))))
 
 
-def move(grip: np.ndarray, target: np.ndarray, gripper: float, speed: float = 1.0) -> np.ndarray:
-    """A Fetch-layout action towards ``target`` with per-axis speed at most ``speed``."""
-    return np.array([*np.clip((target - grip) * GAIN, -speed, speed), gripper], dtype=np.float32)
-
-
 def grasp_trial(env: gym.Env, seed: int, offset: np.ndarray, lift_speed: float) -> tuple[bool, bool, bool]:
     """(held after the lift, cube touched on the way down, lost and tilted) for one reset seed and grip offset [m]."""
     obs, _ = env.reset(seed=seed)
@@ -66,7 +60,7 @@ def grasp_trial(env: gym.Env, seed: int, offset: np.ndarray, lift_speed: float) 
             grip = obs["observation"][0:3]
             if until and np.linalg.norm(target - grip) < until:
                 return
-            obs, *_ = env.step(move(grip, target, gripper, speed))
+            obs, *_ = env.step(move_towards(grip, target, gripper, speed))
             tilts.append(cube_tilt_deg(env))
 
     run(point + [0.0, 0.0, 0.06], 1.0, 20, until=0.005)

@@ -14,7 +14,8 @@ _CUBE_HALF = 0.025
 _CLEARANCE = 0.06
 
 
-def _move(grip: np.ndarray, target: np.ndarray, gripper: float, speed: float = 1.0) -> np.ndarray:
+def move_towards(grip: np.ndarray, target: np.ndarray, gripper: float, speed: float = 1.0) -> np.ndarray:
+    """A Fetch-layout action that moves the grip towards ``target``, each axis at most ``speed``."""
     action = np.empty(4, dtype=np.float32)
     action[:3] = np.clip((target - grip) * _GAIN, -speed, speed)
     action[3] = gripper
@@ -23,7 +24,7 @@ def _move(grip: np.ndarray, target: np.ndarray, gripper: float, speed: float = 1
 
 def reach_action(obs: dict[str, np.ndarray]) -> np.ndarray:
     """Move the grip straight to the goal."""
-    return _move(obs["observation"][0:3], obs["desired_goal"], 0.0)
+    return move_towards(obs["observation"][0:3], obs["desired_goal"], 0.0)
 
 
 def push_action(obs: dict[str, np.ndarray]) -> np.ndarray:
@@ -33,7 +34,7 @@ def push_action(obs: dict[str, np.ndarray]) -> np.ndarray:
     to_goal = goal[:2] - cube[:2]
     distance = np.linalg.norm(to_goal)
     if distance < 0.015:
-        return _move(grip, grip, 0.0)
+        return move_towards(grip, grip, 0.0)
     u = to_goal / distance
     rel = grip[:2] - cube[:2]
     along = rel @ u
@@ -45,12 +46,12 @@ def push_action(obs: dict[str, np.ndarray]) -> np.ndarray:
         # Push along the line through the cube centre, slowing down as the cube nears the goal.
         step = float(np.clip(0.4 * distance, 0.004, 0.012))
         target_xy = grip[:2] + u * step - lateral
-        return _move(grip, np.array([*target_xy, low_z]), 0.0)
+        return move_towards(grip, np.array([*target_xy, low_z]), 0.0)
     if np.linalg.norm(grip[:2] - behind) < 0.015:
-        return _move(grip, np.array([*behind, low_z]), 0.0)  # come down behind the cube
+        return move_towards(grip, np.array([*behind, low_z]), 0.0)  # come down behind the cube
     if grip[2] < cube[2] + 0.04 and np.linalg.norm(rel) < 0.09:
-        return _move(grip, np.array([*grip[:2], high_z]), 0.0)  # lift clear of the cube first
-    return _move(grip, np.array([*behind, high_z]), 0.0)
+        return move_towards(grip, np.array([*grip[:2], high_z]), 0.0)  # lift clear of the cube first
+    return move_towards(grip, np.array([*behind, high_z]), 0.0)
 
 
 def pick_and_place_action(obs: dict[str, np.ndarray]) -> np.ndarray:
@@ -64,12 +65,12 @@ def pick_and_place_action(obs: dict[str, np.ndarray]) -> np.ndarray:
     holding = 0.6 * 2 * _CUBE_HALF < width < 2 * _CUBE_HALF + 0.002 and np.linalg.norm(rel) < 0.03
     if holding:
         # Carry to the goal, gently (a jerk at full speed makes the heavy cube slip out).
-        return _move(grip, goal, -1.0, speed=0.4 if cube[2] > _CUBE_HALF + 0.02 else 0.2)
+        return move_towards(grip, goal, -1.0, speed=0.4 if cube[2] > _CUBE_HALF + 0.02 else 0.2)
     if near:
-        return _move(grip, grip, -1.0)  # close on the cube
+        return move_towards(grip, grip, -1.0)  # close on the cube
     if np.linalg.norm(rel[:2]) > 0.01:
-        return _move(grip, np.array([*cube[:2], cube[2] + _CLEARANCE]), 1.0)
-    return _move(grip, cube, 1.0)  # descend with the fingers open
+        return move_towards(grip, np.array([*cube[:2], cube[2] + _CLEARANCE]), 1.0)
+    return move_towards(grip, cube, 1.0)  # descend with the fingers open
 
 
 POLICIES = {"reach": reach_action, "push": push_action, "pick_and_place": pick_and_place_action}
