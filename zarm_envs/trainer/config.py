@@ -104,6 +104,12 @@ class TrainConfig:
     her_next_goal_terminal: bool = False
     """Treat a sample relabelled with the very next achieved goal as terminal: its target is its reward (0), with
     no bootstrap, as DRLib's HER does. Off = baselines: every sample bootstraps (time limits are not terminal)."""
+    n_step: int = 1
+    """Length of the return in each TD target: y = sum_{i<m} gamma^i r_{t+i} + gamma^m V(s_{t+m}), m = min(n_step,
+    T - t), rewards recomputed for the (relabelled) goal of the sample. 1 = the one-step target of baselines;
+    n > 1 propagates the sparse reward n times faster per update but is biased towards the exploring policy
+    (MHER's "n-step HER"). A sample made terminal by her_next_goal_terminal keeps its one-step target.
+    SAC's target adds the entropy term of s_{t+m} only."""
     alpha: float = -1.0
     """Priority exponent; -1 = default (0.6 for both prioritizations, the seed paper's best value)."""
     beta0: float = 0.4
@@ -172,7 +178,7 @@ class TrainConfig:
             raise ConfigError(f"unknown replay {self.replay!r}; choose one of {', '.join(REPLAYS)}")
         if self.her_strategy not in GOAL_STRATEGIES:
             raise ConfigError(f"unknown her_strategy {self.her_strategy!r}; choose one of {', '.join(GOAL_STRATEGIES)}")
-        positive = ("epochs", "cycles_per_epoch", "episodes_per_cycle", "batch_size", "buffer_size",
+        positive = ("epochs", "cycles_per_epoch", "n_step", "episodes_per_cycle", "batch_size", "buffer_size",
                     "td3_policy_delay", "rank_sort_every", "torch_threads", "stop_patience", "converge_window")
         for name in positive:
             if getattr(self, name) < 1:

@@ -120,7 +120,8 @@ def build_run(cfg: TrainConfig) -> Run:
     env, test_env = make_env(cfg.env, **cfg.env_kwargs), make_env(cfg.env, **cfg.env_kwargs)
     spec = describe(env)
     replay = EpisodeReplay(cfg.buffer_size, spec.horizon, spec.obs_dim, spec.goal_dim, spec.action_dim)
-    sampler = HerSampler(replay, reward_fn(env), cfg.her_strategy, cfg.her_k, cfg.her_next_goal_terminal)
+    sampler = HerSampler(replay, reward_fn(env), cfg.her_strategy, cfg.her_k, cfg.her_next_goal_terminal,
+                         cfg.n_step, cfg.gamma)
     prioritizer = make_prioritizer(cfg.replay, replay.capacity, cfg.resolved_alpha(), cfg.priority_eps,
                                    cfg.rank_sort_every)
     agent = make_agent(spec.obs_dim + spec.goal_dim, spec.action_dim, spec.max_action, cfg)
@@ -180,6 +181,7 @@ def train_step(run: Run) -> dict[str, float]:
             next_x=agent.tensor(run.inputs(batch.next_obs, batch.goal)),
             weight=agent.tensor(weights),
             terminal=None if batch.terminal is None else agent.tensor(batch.terminal),
+            discount=None if batch.discount is None else agent.tensor(batch.discount),
         )
     if not np.all(np.isfinite(td_abs)):
         p = run.progress

@@ -39,10 +39,12 @@ class Agent(ABC):
 
     @abstractmethod
     def update(self, x: torch.Tensor, action: torch.Tensor, reward: torch.Tensor, next_x: torch.Tensor,
-               weight: torch.Tensor, terminal: torch.Tensor | None = None) -> tuple[np.ndarray, dict[str, float]]:
+               weight: torch.Tensor, terminal: torch.Tensor | None = None,
+               discount: torch.Tensor | None = None) -> tuple[np.ndarray, dict[str, float]]:
         """One gradient step; returns |TD error| per sample (for priorities) and scalar metrics.
 
-        ``terminal`` (1.0 = do not bootstrap) may be None: then every sample bootstraps."""
+        ``terminal`` (1.0 = do not bootstrap) may be None: then every sample bootstraps. ``discount`` (per-row
+        bootstrap discount, gamma^m for m-step returns) may be None: then it is gamma."""
 
     def update_targets(self) -> None:
         """Polyak-average every (online, target) pair (one fused multiply and add over all tensors)."""
@@ -68,11 +70,14 @@ class Agent(ABC):
         """(online, target) network pairs."""
 
     # --- shared helpers --------------------------------------------------------------------------------
-    def td_target(self, reward: torch.Tensor, next_value: torch.Tensor, terminal: torch.Tensor | None) -> torch.Tensor:
-        """y = clip(r + gamma (1 - terminal) V'), with V' the next state's target value."""
+    def td_target(self, reward: torch.Tensor, next_value: torch.Tensor, terminal: torch.Tensor | None,
+                  discount: torch.Tensor | None = None) -> torch.Tensor:
+        """y = clip(r + d (1 - terminal) V'), with V' the bootstrap state's target value and d = ``discount``
+        (gamma when None)."""
+        d = self.gamma if discount is None else discount
         if terminal is None:
-            return self.clip_target(reward + self.gamma * next_value)
-        return self.clip_target(reward + self.gamma * (1.0 - terminal) * next_value)
+            return self.clip_target(reward + d * next_value)
+        return self.clip_target(reward + d * (1.0 - terminal) * next_value)
 
     def clip_target(self, y: torch.Tensor) -> torch.Tensor:
         """Clip a TD target to the possible returns of a -1/0 reward: [-1/(1-gamma), 0]."""

@@ -31,10 +31,11 @@ class DDPG(Agent):
         return self.exploration_noise(action, rng) if explore else action
 
     def update(self, x: torch.Tensor, action: torch.Tensor, reward: torch.Tensor, next_x: torch.Tensor,
-               weight: torch.Tensor, terminal: torch.Tensor | None = None) -> tuple[np.ndarray, dict[str, float]]:
+               weight: torch.Tensor, terminal: torch.Tensor | None = None,
+               discount: torch.Tensor | None = None) -> tuple[np.ndarray, dict[str, float]]:
         # Critic: y = clip(r + gamma Q'(x', pi'(x'))), loss = mean(w * (y - Q)^2).
         with torch.no_grad():
-            y = self.td_target(reward, self.critic_target(next_x, self.actor_target(next_x)), terminal)
+            y = self.td_target(reward, self.critic_target(next_x, self.actor_target(next_x)), terminal, discount)
         delta = y - self.critic(x, action)
         critic_loss = (weight * delta.pow(2)).mean()
         self.critic_opt.zero_grad(set_to_none=True)

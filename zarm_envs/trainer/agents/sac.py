@@ -53,13 +53,14 @@ class SAC(Agent):
         return action
 
     def update(self, x: torch.Tensor, action: torch.Tensor, reward: torch.Tensor, next_x: torch.Tensor,
-               weight: torch.Tensor, terminal: torch.Tensor | None = None) -> tuple[np.ndarray, dict[str, float]]:
+               weight: torch.Tensor, terminal: torch.Tensor | None = None,
+               discount: torch.Tensor | None = None) -> tuple[np.ndarray, dict[str, float]]:
         alpha = self.log_alpha.detach().exp()
         # Critics: y = clip(r + gamma (min Q'(x', a') - alpha log pi(a'|x'))), a' ~ pi(.|x').
         with torch.no_grad():
             next_action, next_logp = self.actor(next_x)
             next_q = torch.min(self.critic1_target(next_x, next_action), self.critic2_target(next_x, next_action))
-            y = self.td_target(reward, next_q - alpha * next_logp, terminal)
+            y = self.td_target(reward, next_q - alpha * next_logp, terminal, discount)
         delta1 = y - self.critic1(x, action)
         delta2 = y - self.critic2(x, action)
         critic_loss = (weight * (delta1.pow(2) + delta2.pow(2))).mean()

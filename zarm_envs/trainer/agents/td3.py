@@ -36,14 +36,15 @@ class TD3(Agent):
         return self.exploration_noise(action, rng) if explore else action
 
     def update(self, x: torch.Tensor, action: torch.Tensor, reward: torch.Tensor, next_x: torch.Tensor,
-               weight: torch.Tensor, terminal: torch.Tensor | None = None) -> tuple[np.ndarray, dict[str, float]]:
+               weight: torch.Tensor, terminal: torch.Tensor | None = None,
+               discount: torch.Tensor | None = None) -> tuple[np.ndarray, dict[str, float]]:
         cfg = self.cfg
         # Critics: smoothed target action, y = clip(r + gamma min(Q1', Q2')), IS-weighted squared errors.
         with torch.no_grad():
             noise = (torch.randn_like(action) * cfg.td3_target_noise).clamp(-cfg.td3_noise_clip, cfg.td3_noise_clip)
             next_action = (self.actor_target(next_x) + noise * self.max_action).clamp(-self.max_action, self.max_action)
             next_q = torch.min(self.critic1_target(next_x, next_action), self.critic2_target(next_x, next_action))
-            y = self.td_target(reward, next_q, terminal)
+            y = self.td_target(reward, next_q, terminal, discount)
         delta1 = y - self.critic1(x, action)
         delta2 = y - self.critic2(x, action)
         critic_loss = (weight * (delta1.pow(2) + delta2.pow(2))).mean()
