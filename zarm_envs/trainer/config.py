@@ -89,6 +89,9 @@ class TrainConfig:
     """Probability of a uniform random action while exploring; -1 = default (0.3 for DDPG/TD3, 0 for SAC)."""
     noise_eps: float = 0.2
     """DDPG/TD3: standard deviation of the Gaussian exploration noise, as a fraction of the action bound."""
+    noise_beta: float = 0.0
+    """Colour of the Gaussian exploration noise (DDPG, TD3): power spectrum 1/f^beta over each episode, unit
+    variance per step. 0 = white (independent steps, baselines), 1 = pink, 2 = red (close to a random walk)."""
     td3_target_noise: float = 0.2
     """TD3: standard deviation of the target-policy smoothing noise."""
     td3_noise_clip: float = 0.5
@@ -203,7 +206,10 @@ class TrainConfig:
         for name in ("lr_actor", "lr_critic", "priority_eps", "clip_obs", "norm_eps", "norm_clip"):
             if not getattr(self, name) > 0:  # also refuses NaN
                 raise ConfigError(f"{name} must be > 0, got {getattr(self, name)}")
-        for name in ("action_l2", "noise_eps", "td3_target_noise", "td3_noise_clip"):
+        if self.noise_beta != 0 and self.algo == "sac":
+            raise ConfigError(f"noise_beta {self.noise_beta} applies to DDPG and TD3; SAC explores by sampling its "
+                              f"own policy (leave noise_beta at 0)")
+        for name in ("action_l2", "noise_eps", "noise_beta", "td3_target_noise", "td3_noise_clip"):
             if not getattr(self, name) >= 0:
                 raise ConfigError(f"{name} must be >= 0, got {getattr(self, name)}")
         if not self.hidden or min(self.hidden) < 1:

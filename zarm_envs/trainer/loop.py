@@ -28,6 +28,7 @@ from zarm_envs.trainer.convergence import convergence_report, moving_average
 from zarm_envs.trainer.envs import EnvSpec, describe, make_env, reward_fn, seed_for
 from zarm_envs.trainer.errors import ConfigError, TrainerError
 from zarm_envs.trainer.logging import RunLogger
+from zarm_envs.trainer.noise import colored_gaussian
 from zarm_envs.trainer.normalizer import Normalizer
 from zarm_envs.trainer.prioritized import Prioritizer, make_prioritizer
 from zarm_envs.trainer.replay import EpisodeReplay, HerSampler
@@ -136,9 +137,12 @@ def rollout(run: Run, env: Any, seed: int, explore: bool) -> tuple[dict[str, np.
     _check_finite(obs, seed, 0)
     o, ag, g, actions = [obs["observation"]], [obs["achieved_goal"]], [], []
     info: dict[str, Any] = {}
+    coloured = explore and run.cfg.noise_beta > 0
+    noise = colored_gaussian(run.cfg.noise_beta, T, run.spec.action_dim, run.rng) if coloured else None
     for t in range(T):
         x = run.inputs(obs["observation"][None], obs["desired_goal"][None])
-        action = run.agent.act(x, explore, run.rng)[0].astype(np.float32)
+        step_noise = None if noise is None else noise[t:t + 1]
+        action = run.agent.act(x, explore, run.rng, step_noise)[0].astype(np.float32)
         g.append(obs["desired_goal"])
         obs, _, terminated, truncated, info = env.step(action)
         _check_finite(obs, seed, t + 1)

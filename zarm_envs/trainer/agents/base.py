@@ -34,8 +34,12 @@ class Agent(ABC):
 
     # --- what the loop calls -------------------------------------------------------------------------
     @abstractmethod
-    def act(self, x: np.ndarray, explore: bool, rng: np.random.Generator) -> np.ndarray:
-        """Actions for a batch of inputs (deterministic when ``explore`` is False)."""
+    def act(self, x: np.ndarray, explore: bool, rng: np.random.Generator,
+            noise: np.ndarray | None = None) -> np.ndarray:
+        """Actions for a batch of inputs (deterministic when ``explore`` is False).
+
+        ``noise``: standard normal draws, one per action entry, for the Gaussian exploration noise (the step's
+        row of a coloured sequence); None draws fresh white noise from ``rng``."""
 
     @abstractmethod
     def update(self, x: torch.Tensor, action: torch.Tensor, reward: torch.Tensor, next_x: torch.Tensor,
@@ -87,10 +91,13 @@ class Agent(ABC):
         """float32 tensor on the agent's device."""
         return torch.as_tensor(x, dtype=torch.float32, device=self.device)
 
-    def exploration_noise(self, action: np.ndarray, rng: np.random.Generator) -> np.ndarray:
-        """Gaussian noise, clipping, then uniform random actions with probability random_eps."""
+    def exploration_noise(self, action: np.ndarray, rng: np.random.Generator,
+                          noise: np.ndarray | None = None) -> np.ndarray:
+        """Gaussian noise (``noise``, else fresh white draws), clipping, then uniform random actions with
+        probability random_eps."""
         cfg = self.cfg
-        action = action + cfg.noise_eps * self.max_action * rng.standard_normal(action.shape)
+        z = rng.standard_normal(action.shape) if noise is None else np.broadcast_to(noise, action.shape)
+        action = action + cfg.noise_eps * self.max_action * z
         action = np.clip(action, -self.max_action, self.max_action)
         random_actions = rng.uniform(-self.max_action, self.max_action, size=action.shape)
         use_random = rng.random(action.shape[0]) < cfg.resolved_random_eps()

@@ -25,10 +25,11 @@ class DDPG(Agent):
         self.actor_opt = adam(self.actor.parameters(), lr=cfg.lr_actor)
         self.critic_opt = adam(self.critic.parameters(), lr=cfg.lr_critic)
 
-    def act(self, x: np.ndarray, explore: bool, rng: np.random.Generator) -> np.ndarray:
+    def act(self, x: np.ndarray, explore: bool, rng: np.random.Generator,
+            noise: np.ndarray | None = None) -> np.ndarray:
         with torch.no_grad():
             action = self.actor(self.tensor(x)).cpu().numpy().astype(np.float64)
-        return self.exploration_noise(action, rng) if explore else action
+        return self.exploration_noise(action, rng, noise) if explore else action
 
     def update(self, x: torch.Tensor, action: torch.Tensor, reward: torch.Tensor, next_x: torch.Tensor,
                weight: torch.Tensor, terminal: torch.Tensor | None = None,

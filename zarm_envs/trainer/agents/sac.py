@@ -42,7 +42,8 @@ class SAC(Agent):
         """Current entropy coefficient."""
         return float(self.log_alpha.exp())
 
-    def act(self, x: np.ndarray, explore: bool, rng: np.random.Generator) -> np.ndarray:
+    def act(self, x: np.ndarray, explore: bool, rng: np.random.Generator,
+            noise: np.ndarray | None = None) -> np.ndarray:
         with torch.no_grad():
             action, _ = self.actor(self.tensor(x), deterministic=not explore)
         action = action.cpu().numpy().astype(np.float64)

@@ -30,10 +30,11 @@ class TD3(Agent):
         self.critic_opt = adam(critic_params, lr=cfg.lr_critic)
         self._last_actor_loss = 0.0
 
-    def act(self, x: np.ndarray, explore: bool, rng: np.random.Generator) -> np.ndarray:
+    def act(self, x: np.ndarray, explore: bool, rng: np.random.Generator,
+            noise: np.ndarray | None = None) -> np.ndarray:
         with torch.no_grad():
             action = self.actor(self.tensor(x)).cpu().numpy().astype(np.float64)
-        return self.exploration_noise(action, rng) if explore else action
+        return self.exploration_noise(action, rng, noise) if explore else action
 
     def update(self, x: torch.Tensor, action: torch.Tensor, reward: torch.Tensor, next_x: torch.Tensor,
                weight: torch.Tensor, terminal: torch.Tensor | None = None,
