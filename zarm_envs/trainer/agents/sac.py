@@ -44,6 +44,7 @@ class SAC(Agent):
 
     def act(self, x: np.ndarray, explore: bool, rng: np.random.Generator,
             noise: np.ndarray | None = None) -> np.ndarray:
+        # ``noise`` is unused: SAC explores by sampling its own policy (the config refuses noise_beta for it).
         with torch.no_grad():
             action, _ = self.actor(self.tensor(x), deterministic=not explore)
         action = action.cpu().numpy().astype(np.float64)
