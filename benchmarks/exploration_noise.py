@@ -22,8 +22,10 @@ from zarm_envs.trainer.config import TrainConfig
 from zarm_envs.trainer.envs import seed_for
 from zarm_envs.trainer.loop import TRAIN_STREAM, build_run, rollout
 
-DEFAULT_SETTINGS = ("0:0.2:0.3", "1:0.2:0.3", "2:0.2:0.3", "2:0.3:0.3", "2:0.5:0.3", "2:0.3:0.5")
-"""beta:noise_eps:random_eps; the first is the trainer's default (white noise 0.2, 30 % random actions)."""
+DEFAULT_SETTINGS = ("0:0.2:0.3", "1:0.2:0.3", "2:0.2:0.3", "0:0.3:0.3", "2:0.3:0.3", "0:0.5:0.3", "2:0.5:0.3",
+                    "0:0.2:0.5", "2:0.3:0.5")
+"""beta:noise_eps:random_eps; the first is the trainer's default (white noise 0.2, 30 % random actions). Each
+red-noise (beta 2) setting has its white twin at the same per-step size, so size and colour can be told apart."""
 
 
 def moved_shares(env_id: str, beta: float, noise_eps: float, random_eps: float, episodes: int,
@@ -52,6 +54,7 @@ def main() -> None:
     parser.add_argument("--settings", nargs="+", default=list(DEFAULT_SETTINGS), metavar="BETA:NOISE:RANDOM")
     args = parser.parse_args()
     print(f"{args.env}, {args.episodes} exploring episodes per row of a fresh run (seed {args.seed}), untrained TD3")
+    print(f"(binomial standard error of a share near 0.08: {np.sqrt(0.08 * 0.92 / args.episodes):.3f})")
     print("| noise_beta | noise_eps | random_eps | object moved > 1 cm | object raised > 2 cm | s |")
     print("|---|---|---|---|---|---|")
     for setting in args.settings:
