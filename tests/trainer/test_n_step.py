@@ -5,6 +5,7 @@ import numpy as np
 import pytest
 import torch
 
+from tests.trainer._batch import ACTION_DIM, IN_DIM, random_update_batch
 from tests.trainer._small import small_config
 from tests.trainer.test_replay import T, filled_replay, sparse_reward
 from zarm_envs.trainer.agents import make_agent
@@ -79,15 +80,12 @@ def test_a_bad_n_step_is_refused_by_name(n_step):
 
 @pytest.mark.parametrize("algo", ["ddpg", "td3", "sac"])
 def test_the_per_row_discount_replaces_gamma_in_the_target(algo):
-    torch.manual_seed(0)
-    in_dim, action_dim, n = 7, 2, 64
-    x, next_x = torch.randn(n, in_dim), torch.randn(n, in_dim)
-    action, reward = torch.rand(n, action_dim) * 2 - 1, -torch.randint(0, 2, (n,)).float()
-    weight = torch.ones(n)
+    x, action, reward, next_x, weight = random_update_batch()
+    n = len(x)
 
     def td(**kwargs):
         torch.manual_seed(1)
-        agent = make_agent(in_dim, action_dim, 1.0, TrainConfig(algo=algo))
+        agent = make_agent(IN_DIM, ACTION_DIM, 1.0, TrainConfig(algo=algo))
         torch.manual_seed(2)
         return agent.update(x, action, reward, next_x, weight, **kwargs)[0]
 

@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 import torch
 
+from tests.trainer._batch import ACTION_DIM, IN_DIM, random_update_batch
 from tests.trainer.test_replay import T, filled_replay, sparse_reward
 from zarm_envs.trainer.agents import make_agent
 from zarm_envs.trainer.config import TrainConfig
@@ -27,15 +28,12 @@ def test_only_samples_relabelled_with_the_next_achieved_goal_are_terminal():
 
 @pytest.mark.parametrize("algo", ["ddpg", "td3", "sac"])
 def test_a_terminal_sample_does_not_bootstrap_and_none_equals_no_terminal(algo):
-    torch.manual_seed(0)
-    in_dim, action_dim, n = 7, 2, 64
-    x, next_x = torch.randn(n, in_dim), torch.randn(n, in_dim)
-    action, reward = torch.rand(n, action_dim) * 2 - 1, -torch.randint(0, 2, (n,)).float()
-    weight = torch.ones(n)
+    x, action, reward, next_x, weight = random_update_batch()
+    n = len(x)
 
     def fresh():
         torch.manual_seed(1)
-        return make_agent(in_dim, action_dim, 1.0, TrainConfig(algo=algo))
+        return make_agent(IN_DIM, ACTION_DIM, 1.0, TrainConfig(algo=algo))
 
     agent = fresh()
     critic = agent.critic if algo == "ddpg" else agent.critic1
