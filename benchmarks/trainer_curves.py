@@ -231,8 +231,10 @@ def plot(rows: list[dict], path: Path) -> None:
         curves[(r["env"], r["algo"])][r["replay"]][int(r["seed"])][int(r["epoch"])] = float(r["test_success"])
     if not curves:
         return
-    fig, axes = plt.subplots(1, len(curves), figsize=(5.5 * len(curves), 3.6), dpi=110, squeeze=False)
     replays = sorted({replay for by_replay in curves.values() for replay in by_replay})
+    legend_below = len(replays) > 3  # a long legend inside the panel would hide the curves' climb
+    height = 3.6 + (0.22 * ((len(replays) + 1) // 2) + 0.3 if legend_below else 0.0)
+    fig, axes = plt.subplots(1, len(curves), figsize=(5.5 * len(curves), height), dpi=110, squeeze=False)
     color = {replay: f"C{i}" for i, replay in enumerate(replays)}  # one colour per replay in every panel
     for ax, ((env, algo), by_replay) in zip(axes[0], sorted(curves.items())):
         for replay, by_seed in sorted(by_replay.items()):
@@ -247,7 +249,10 @@ def plot(rows: list[dict], path: Path) -> None:
         ax.set_ylabel("test success")
         ax.set_ylim(-0.03, 1.03)
         ax.grid(alpha=0.3)
-        ax.legend(loc="upper left")
+        if legend_below:
+            ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.2), ncol=2, fontsize=7, frameon=False)
+        else:
+            ax.legend(loc="upper left")
     fig.tight_layout()
     fig.savefig(path)
     plt.close(fig)

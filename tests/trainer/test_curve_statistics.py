@@ -133,3 +133,16 @@ def test_a_tag_renames_uniform_her_only_when_asked(tmp_path):
     assert [r["replay"] for r in curves.tagged_rows(f"v={path}")] == ["her", "pher-rank [v]"]
     assert [r["replay"] for r in curves.tagged_rows(f"v={path}", tag_her=True)] == ["her [v]", "pher-rank [v]"]
     assert [r["replay"] for r in curves.tagged_rows(str(path), tag_her=True)] == ["her", "pher-rank"]
+
+
+def test_plot_moves_a_long_legend_below_the_panel(tmp_path):
+    import matplotlib.image
+
+    few = _rows("a", 0, [0.1, 0.5]) + _rows("b", 0, [0.2, 0.6])
+    many = few + _rows("c", 0, [0.0, 0.9]) + _rows("d", 0, [0.3, 1.0])
+    curves.plot(few, tmp_path / "few.png")
+    curves.plot(many, tmp_path / "many.png")
+    height_few = matplotlib.image.imread(tmp_path / "few.png").shape[0]
+    height_many = matplotlib.image.imread(tmp_path / "many.png").shape[0]
+    assert height_few == round(3.6 * 110)
+    assert height_many > height_few  # the panel keeps its size; the legend gets rows of its own below it
