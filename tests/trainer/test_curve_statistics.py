@@ -145,4 +145,4 @@ def test_plot_moves_a_long_legend_below_the_panel(tmp_path):
     height_few = matplotlib.image.imread(tmp_path / "few.png").shape[0]
     height_many = matplotlib.image.imread(tmp_path / "many.png").shape[0]
     assert height_few == round(3.6 * 110)
-    assert height_many > height_few  # the panel keeps its size; the legend gets rows of its own below it
+    assert height_many > height_few  # the figure grows by the legend's rows below the panel
