@@ -72,16 +72,15 @@ class Robot(ABC):
         """Called after the settled start state has been restored."""
 
     @abstractmethod
-    def apply_action(self, data: mujoco.MjData, displacement: np.ndarray, gripper: float) -> None:
-        """Command a gripper displacement [m, world] and a gripper command in [-1 close, 1 open]."""
+    def step(
+        self, model: mujoco.MjModel, data: mujoco.MjData, displacement: np.ndarray, gripper: float, n_substeps: int
+    ) -> None:
+        """One control step: command a gripper displacement [m, world] and a gripper command in [-1 close,
+        1 open], and advance the physics by `n_substeps` (a robot may stream set-points within it)."""
 
     def info(self, data: mujoco.MjData) -> dict[str, Any]:
         """Robot-specific entries of the step's `info` (none by default)."""
         return {}
-
-    def simulate(self, model: mujoco.MjModel, data: mujoco.MjData, n_substeps: int) -> None:
-        """Advance the physics by one control step (a robot may stream set-points within it)."""
-        mujoco.mj_step(model, data, nstep=n_substeps)
 
 
 class Task(ABC):
@@ -235,8 +234,7 @@ class RobotTaskEnv(gym.Env, EzPickle):
         if not np.isfinite(a).all():
             raise InvalidActionError(f"action must be finite, got {a!r}")
         a = a.clip(-1.0, 1.0)
-        self.robot.apply_action(self.data, a[:3] * ACTION_SCALE, a[3])
-        self._physics_step()
+        self._physics_step(a[:3] * ACTION_SCALE, a[3])
         obs = self._observation()
         distance = self.task.goal_distance(obs["achieved_goal"], self.goal)  # once for success and reward
         info = {"is_success": self.task.success_from_distance(distance)}
@@ -266,8 +264,8 @@ class RobotTaskEnv(gym.Env, EzPickle):
         return False
 
     # ----------------------------------------------------------------- internals
-    def _physics_step(self) -> None:
-        self.robot.simulate(self.model, self.data, self.n_substeps)
+    def _physics_step(self, displacement: np.ndarray, gripper: float) -> None:
+        self.robot.step(self.model, self.data, displacement, gripper, self.n_substeps)
         if self.data.warning.number.any():
             self._check_warnings("during a step")
 

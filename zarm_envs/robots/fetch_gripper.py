@@ -77,15 +77,15 @@ class FetchGripper(Robot):
         data.ctrl[self._finger_act] = 0.0
         mujoco.mj_step(model, data, nstep=_SETTLE_STEPS)
 
-    def apply_action(self, data: mujoco.MjData, displacement: np.ndarray, gripper: float) -> None:
+    def step(
+        self, model: mujoco.MjModel, data: mujoco.MjData, displacement: np.ndarray, gripper: float, n_substeps: int
+    ) -> None:
         # As the anchor: re-anchor the mocap on the hand's current pose, then shift it by the delta.
         target = data.xpos[self._hand_body] + displacement
         data.mocap_pos[self._mocap] = target.clip(self.workspace_low, self.workspace_high)
         if not self.block_gripper:
             # Position servo target = current finger position + command (clipped to ctrlrange): bang-bang.
             data.ctrl[self._finger_act] = data.qpos[self._finger_qpos] + gripper
-
-    def simulate(self, model: mujoco.MjModel, data: mujoco.MjData, n_substeps: int) -> None:
         mujoco.mj_step(model, data, nstep=n_substeps)
         if self.block_gripper:
             # As the anchor's step callback: a blocked gripper's fingers are put back shut after every

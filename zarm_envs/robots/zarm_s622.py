@@ -208,6 +208,12 @@ class ZArmS622(Robot):
         self.last_ik = None
         self.last_target = self.start_tcp.copy()
 
+    def step(
+        self, model: mujoco.MjModel, data: mujoco.MjData, displacement: np.ndarray, gripper: float, n_substeps: int
+    ) -> None:
+        self.apply_action(data, displacement, gripper)
+        self.simulate(model, data, n_substeps)
+
     def apply_action(self, data: mujoco.MjData, displacement: np.ndarray, gripper: float) -> None:
         # As the Fetch tasks: the target is the current TCP shifted by the delta, clipped to the workspace.
         target = (data.site_xpos[self._tcp_site] + displacement).clip(self.workspace_low, self.workspace_high)
