@@ -1,9 +1,9 @@
 """Speed of the Z-Arm envs (mink IK included) against the anchor FetchPush-v4, side by side.
 
-    python benchmarks/zarm_speed.py [--steps 3000] [--repeats 3] [--rounds 3] [--concurrent]
-    python benchmarks/zarm_speed.py --interleaved [--chunk 500] [--cycles 20]
+    python -m benchmarks.twin.speed [--steps 3000] [--repeats 3] [--rounds 3] [--concurrent]
+    python -m benchmarks.twin.speed --interleaved [--chunk 500] [--cycles 20]
 
-The anchor runs in its own venv (benchmarks/.anchor-venv, built on first use). Each round runs the anchor
+The anchor runs in its own venv (benchmarks/.anchor-venv, built on first use, or ZARM_ANCHOR_VENV). Each round runs the anchor
 FetchPush-v4 and then ours on the same machine (seeded random actions, resets included, median of the
 repeats), and the ratio is taken within the round, so load that changes between rounds cancels out. With
 --concurrent, each round instead runs the anchor and one Z-Arm env at the same time, one process per core
@@ -25,24 +25,28 @@ import argparse
 import statistics
 import subprocess
 import sys
-from pathlib import Path
 
 import numpy as np
-from anchor_env import anchor_python, run_side, start_side
 
+from benchmarks.anchor.anchor_env import REPO_ROOT, anchor_python, run_side, start_side, worker_command
+
+ANCHOR_WORKER = "benchmarks.anchor._speed"
+OUR_WORKER = "benchmarks.twin._speed"
+CHUNK_WORKER = "benchmarks.anchor._chunk_worker"
 IDS = ["ZArmReach-v0", "ZArmPush-v0", "ZArmPickAndPlace-v0"]
 ANCHOR_ID = "FetchPush-v4"
 
 
 class ChunkWorker:
-    """A `_chunk_worker.py` process of one side: `time(env_id, steps)` runs a chunk and returns its seconds."""
+    """A `benchmarks.anchor._chunk_worker` process of one side: `time(env_id, steps)` runs a chunk and returns
+    its seconds."""
 
     def __init__(self, python: str, side: str) -> None:
-        script = Path(__file__).resolve().parent / "_chunk_worker.py"
-        self.process = subprocess.Popen([python, str(script), "--side", side], stdin=subprocess.PIPE,
-                                        stdout=subprocess.PIPE, text=True, bufsize=1)
+        self.process = subprocess.Popen(worker_command(python, CHUNK_WORKER, "--side", side), stdin=subprocess.PIPE,
+                                        stdout=subprocess.PIPE, text=True, bufsize=1, cwd=REPO_ROOT)
 
     def time(self, env_id: str, steps: int) -> float:
+        """Seconds of the next `steps` random steps of `env_id` in this worker."""
         self.process.stdin.write(f"{env_id} {steps}\n")
         self.process.stdin.flush()
         line = self.process.stdout.readline()
@@ -51,6 +55,7 @@ class ChunkWorker:
         return float(line.split()[1])
 
     def close(self) -> None:
+        """End the worker (it exits at the end of its input)."""
         self.process.stdin.close()
         self.process.wait()
 
@@ -99,18 +104,18 @@ def main() -> None:
         interleaved(args.chunk, args.cycles)
         return
     common = ("--steps", str(args.steps), "--repeats", str(args.repeats))
-    anchor_args = ("_speed.py", anchor_python(), "anchor", *common, "--tasks", "push")
+    anchor_args = (ANCHOR_WORKER, anchor_python(), "anchor", *common, "--tasks", "push")
     rounds = []
     for _ in range(args.rounds):
         if args.concurrent:
             anchor, ours = {}, {}
             for env_id in IDS:
                 wait_anchor = start_side(*anchor_args)
-                ours.update(run_side("_zarm_speed.py", sys.executable, "ours", *common, "--ids", env_id))
+                ours.update(run_side(OUR_WORKER, sys.executable, "ours", *common, "--ids", env_id))
                 anchor[env_id] = wait_anchor()["push"]["steps_per_s"]
         else:
             push = run_side(*anchor_args)["push"]["steps_per_s"]
-            ours = run_side("_zarm_speed.py", sys.executable, "ours", *common)
+            ours = run_side(OUR_WORKER, sys.executable, "ours", *common)
             anchor = dict.fromkeys(ours, push)
         rounds.append((anchor, ours))
         print(f"round {len(rounds)}: "

@@ -1,10 +1,10 @@
 """Z-Arm twin figures quoted in the README: scripted success, 5 cm step tracking, joint-speed demand.
 
-    python benchmarks/zarm_tracking.py [--episodes 100] [--steps 200]
+    python -m benchmarks.twin.tracking [--episodes 100] [--steps 200]
 
 - scripted success of `zarm_envs.scripted` over seeded episodes of each ZArm task;
-- 5 cm Cartesian steps from rest at random in-workspace points: IK error, TCP error after one and after
-  two control steps;
+- 5 cm Cartesian steps from rest at random in-workspace points: IK error, TCP error after one control step
+  and after a second one that holds the joint command (the physics advanced with the servo set-points fixed);
 - uniformly random actions: share of steps whose joint motion exceeds the rated joint speeds over 40 ms
   (`info["joint_speed_ratio"]`), in the default and in the `real_time` mode.
 """
@@ -12,14 +12,11 @@
 from __future__ import annotations
 
 import argparse
-import sys
-from pathlib import Path
 
 import gymnasium as gym
 import mujoco
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 import zarm_envs  # noqa: F401
 from zarm_envs.envs.zarm import WORKSPACE_HIGH, WORKSPACE_LOW
 from zarm_envs.robots.zarm_s622 import HOME
@@ -27,6 +24,7 @@ from zarm_envs.scripted import policy_for
 
 
 def scripted_success(env_id: str, episodes: int) -> float:
+    """Share of seeds 0..episodes-1 on which the scripted controller succeeds at the last step."""
     env, policy, successes = gym.make(env_id), policy_for(env_id), 0.0
     for seed in range(episodes):
         obs, _ = env.reset(seed=seed)
@@ -53,17 +51,21 @@ def step_tracking(n: int, env_id: str = "ZArmReach-v0") -> dict[str, np.ndarray]
                                    tolerance=1e-6).q
         data.qpos[robot._arm_qpos], data.qvel[:] = q, 0.0
         data.ctrl[robot._arm_act], data.ctrl[robot._arm_vel_act] = q, 0.0
-        robot._q_start_of_step = q.copy()
+        robot.reset(env.model, data)  # the next step's joint ramp starts from the commanded q
         mujoco.mj_forward(env.model, data)
         obs, _, _, _, info = env.step(np.r_[(target - start) / 0.05, 0.0])
         out["ik"].append(info["ik_residual"])
         out["one_step"].append(np.linalg.norm(obs["observation"][:3] - target))
-        robot.simulate(env.model, data, env.n_substeps)
+        # A second control step that holds the command: after a step the servos hold its last set-point
+        # (the target, at zero feed-forward velocity), so this is the physics alone.
+        mujoco.mj_step(env.model, data, nstep=env.n_substeps)
         out["two_steps"].append(np.linalg.norm(data.site_xpos[robot._tcp_site] - target))
     return {k: 1e3 * np.array(v) for k, v in out.items()}
 
 
 def speed_demand(real_time: bool, steps: int = 3000) -> tuple[float, float, float]:
+    """Under seeded uniform random actions: share of steps [%] above the rated joint speeds, the largest
+    ratio, and the median IK residual [mm]."""
     env = gym.make("ZArmPush-v0", real_time=real_time)
     env.reset(seed=0)
     rng = np.random.default_rng(0)

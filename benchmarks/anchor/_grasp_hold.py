@@ -9,9 +9,10 @@ above its rest height.
 
 from __future__ import annotations
 
+import gymnasium as gym
 import numpy as np
-from anchor_env import make
 
+from benchmarks.anchor.anchor_env import make
 from zarm_envs.scripted import pick_and_place_action
 
 LIFT = 0.08  # the scripted grasp carries the cube to this height above its rest position
@@ -20,7 +21,7 @@ HELD_CM = 3.0  # cube centre within this distance of the grip point at the end: 
 MOTIONS = ("speed 0.2", "speed 0.5", "speed 1.0", "uniform random")
 
 
-def lift(env, seed: int) -> tuple[dict, np.ndarray] | None:
+def lift(env: gym.Env, seed: int) -> tuple[dict, np.ndarray] | None:
     """Reset with ``seed`` and grasp and lift the cube with the scripted controller; None if it fails in 35 steps."""
     obs, _ = env.reset(seed=seed)
     rest = obs["observation"][3:6].copy()

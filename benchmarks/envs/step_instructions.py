@@ -1,7 +1,7 @@
 """Seeded env-step loop to count instructions with callgrind: deterministic, unlike wall-clock timings.
 
     valgrind --tool=callgrind --collect-atstart=no --toggle-collect='*functools_reduce*' \
-        python benchmarks/step_instructions.py ZArmPush-v0 300
+        python -m benchmarks.envs.step_instructions ZArmPush-v0 300
     callgrind_annotate --inclusive=yes callgrind.out.<pid> | grep mj_step     # physics share
 
 The loop runs inside `functools.reduce`, a C function, so `--toggle-collect` counts exactly the steps
@@ -12,21 +12,23 @@ physics (and so the trajectory) changed.
 
 from __future__ import annotations
 
+import argparse
 import functools
 import os
-import sys
-from pathlib import Path
 
 import gymnasium as gym
 import numpy as np
 
 os.environ.setdefault("MUJOCO_GL", "egl")
-sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
-import zarm_envs  # noqa: F401
+import zarm_envs  # noqa: F401, E402
 
 
 def main() -> None:
-    env_id, steps = sys.argv[1], int(sys.argv[2])
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("env_id", help="a registered env id, e.g. ZArmPush-v0")
+    parser.add_argument("steps", type=int, help="steps counted after the 20 warm-up steps")
+    args = parser.parse_args()
+    env_id, steps = args.env_id, args.steps
     env = gym.make(env_id)
     env.reset(seed=0)
     actions = np.random.default_rng(0).uniform(-1, 1, size=(steps, 4)).astype(np.float32)

@@ -4,6 +4,8 @@ Reads lines `ENV_ID N` on stdin, runs the next N seeded random steps of that env
 episode stream continuing from the previous chunk) and answers `TIME seconds` on stdout. The env is made
 once, on its first request. Between requests the process waits on stdin and uses no CPU, so the driver
 can alternate two workers and time both sides under the same machine state.
+
+    python -m benchmarks.anchor._chunk_worker --side ours      # then write e.g. "ZArmPush-v0 500" on stdin
 """
 
 from __future__ import annotations
@@ -11,16 +13,13 @@ from __future__ import annotations
 import argparse
 import sys
 import time
-from pathlib import Path
 
+import gymnasium as gym
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-
-def make(side: str, env_id: str):
-    import gymnasium as gym
-
+def make(side: str, env_id: str) -> gym.Env:
+    """gym.make an env id of either side (the anchor's registered from gymnasium-robotics)."""
     if side == "anchor":
         import gymnasium_robotics
 
@@ -39,6 +38,7 @@ class Stream:
         self.rng = np.random.default_rng(0)
 
     def run(self, steps: int) -> float:
+        """Seconds taken by the next `steps` random steps."""
         actions = self.rng.uniform(-1, 1, size=(steps, 4)).astype(np.float32)
         env = self.env
         t0 = time.perf_counter()

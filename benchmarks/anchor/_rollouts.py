@@ -1,19 +1,20 @@
-"""Runs inside one side's interpreter: scripted success, reset and random-action statistics, printed as JSON."""
+"""Runs inside one side's interpreter: scripted success, reset and random-action statistics, printed as JSON.
+
+    python -m benchmarks.anchor._rollouts --side ours [--tasks reach push slide pick_and_place] [--episodes 100]
+
+Tasks without a scripted controller in `zarm_envs.scripted.POLICIES` (Slide, so far) get the reset and
+random-action statistics only.
+"""
 
 from __future__ import annotations
 
 import argparse
 import json
-import sys
-from pathlib import Path
 
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _grasp_hold import grasp_hold_statistics
-from anchor_env import make
-
+from benchmarks.anchor._grasp_hold import grasp_hold_statistics
+from benchmarks.anchor.anchor_env import TASKS, make
 from zarm_envs.scripted import POLICIES
 
 
@@ -81,6 +82,7 @@ def random_action_statistics(side: str, task: str, episodes: int) -> tuple[dict,
 
 
 def reset_statistics(side: str, task: str, resets: int) -> dict:
+    """Start grip, goal ranges, share solved at reset and (with an object) its rest height and offsets."""
     env = make(side, task)
     grips, objects, goals, solved = [], [], [], []
     for seed in range(resets):
@@ -116,10 +118,11 @@ def main() -> None:
     parser.add_argument("--episodes", type=int, default=100)
     parser.add_argument("--resets", type=int, default=1000)
     parser.add_argument("--random-episodes", type=int, default=300)
+    parser.add_argument("--tasks", nargs="+", default=list(TASKS), choices=TASKS)
     args = parser.parse_args()
     result = {}
-    for task in POLICIES:
-        result[task] = scripted_statistics(args.side, task, args.episodes)
+    for task in args.tasks:
+        result[task] = scripted_statistics(args.side, task, args.episodes) if task in POLICIES else {}
         result[task].update(reset_statistics(args.side, task, args.resets))
         random_stats, grip_end = random_action_statistics(args.side, task, args.random_episodes)
         result[task].update(random_stats)

@@ -1,20 +1,23 @@
-"""Runs in our interpreter: steps/s of the Z-Arm envs with the time spent in IK and in physics, as JSON."""
+"""Runs in our interpreter: steps/s of the Z-Arm envs with the time spent in IK and in physics, as JSON.
+
+    python -m benchmarks.twin._speed [--steps 5000] [--repeats 3] [--ids ZArmPush-v0 ...]
+
+The worker of `benchmarks.twin.speed`. Physics is every `mujoco.mj_step` call inside the env step.
+"""
 
 from __future__ import annotations
 
 import argparse
 import json
 import statistics
-import sys
 import time
-from pathlib import Path
 
 import gymnasium as gym
 import mink
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 import zarm_envs  # noqa: F401
+from benchmarks.anchor._speed import time_physics
 
 
 def iteration_cost(controller, seeds: list[tuple[np.ndarray, np.ndarray, np.ndarray]], calls: int = 20) -> dict:
@@ -39,12 +42,12 @@ def iteration_cost(controller, seeds: list[tuple[np.ndarray, np.ndarray, np.ndar
     return {k: 1e6 * v / (calls * len(seeds)) for k, v in totals.items()}
 
 
-def measure(env_id: str, steps: int, repeats: int) -> dict:
+def measure(env_id: str, steps: int, repeats: int, physics: list[float]) -> dict:
+    """Steps/s, IK and physics shares (physics[0], advanced by `time_physics`), IK iterations and residuals."""
     env = gym.make(env_id)
-    inner = env.unwrapped
-    controller, robot = inner.robot.controller, inner.robot
-    timers = {"ik": 0.0, "physics": 0.0}
-    solve, simulate = controller.solve, robot.simulate
+    controller = env.unwrapped.robot.controller
+    timers = {"ik": 0.0}
+    solve = controller.solve
 
     seeds = []
 
@@ -56,17 +59,12 @@ def measure(env_id: str, steps: int, repeats: int) -> dict:
         timers["ik"] += time.perf_counter() - t0
         return result
 
-    def timed_simulate(*args, **kwargs):
-        t0 = time.perf_counter()
-        simulate(*args, **kwargs)
-        timers["physics"] += time.perf_counter() - t0
-
-    controller.solve, robot.simulate = timed_solve, timed_simulate
+    controller.solve = timed_solve
     actions = np.random.default_rng(0).uniform(-1, 1, size=(steps, 4)).astype(np.float32)
     rates, ik_share, physics_share, iterations, residuals = [], [], [], [], []
     for repeat in range(repeats):
         env.reset(seed=repeat)
-        timers.update(ik=0.0, physics=0.0)
+        timers["ik"], physics[0] = 0.0, 0.0
         t0 = time.perf_counter()
         for action in actions:
             _, _, terminated, truncated, info = env.step(action)
@@ -77,7 +75,7 @@ def measure(env_id: str, steps: int, repeats: int) -> dict:
         elapsed = time.perf_counter() - t0
         rates.append(steps / elapsed)
         ik_share.append(timers["ik"] / elapsed)
-        physics_share.append(timers["physics"] / elapsed)
+        physics_share.append(physics[0] / elapsed)
     rate = statistics.median(rates)
     controller.solve = solve
     return {
@@ -100,7 +98,9 @@ def main() -> None:
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--ids", nargs="+", default=["ZArmReach-v0", "ZArmPush-v0", "ZArmPickAndPlace-v0"])
     args = parser.parse_args()
-    print("RESULT " + json.dumps({i: measure(i, args.steps, args.repeats) for i in args.ids}))
+    physics = [0.0]
+    time_physics(physics)
+    print("RESULT " + json.dumps({i: measure(i, args.steps, args.repeats, physics) for i in args.ids}))
 
 
 if __name__ == "__main__":

@@ -1,0 +1,1 @@
+"""Hand-eye calibration accuracy on simulated data."""

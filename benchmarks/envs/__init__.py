@@ -1,0 +1,1 @@
+"""Our Fetch-equivalent envs against the anchor: equivalence, speed, instruction counts."""

@@ -1,0 +1,1 @@
+"""The trainer: learning curves, replay and update speed, exploration and prioritisation diagnostics."""
