@@ -1,78 +1,36 @@
 """How forgiving is each PickAndPlace env's grasp? Close the gripper off the cube's centre, lift, count what holds.
 
-    python benchmarks/grasp_basin.py [--envs ID ...] [--seeds 20] [--offsets-cm -2 -1 0 1 2] [--lift-speeds 0.4 0.66 1]
+    python -m benchmarks.twin.grasp_basin [--envs ID ...] [--seeds 20] [--offsets-cm -2 -1 0 1 2] \\
+        [--lift-speeds 0.4 0.66 1]
 
-A learning policy rarely closes the fingers exactly around the cube's centre. If one env held the cube only
-when the grip point is within a few millimetres of it, lifting would be rarer in its replay buffer and
-PickAndPlace slower to learn there. For each reset seed and each offset (dx, dy, dz) of the grip point from the
-cube's centre, a scripted sequence opens the gripper above the offset point, comes down to it, closes for
-5 steps, lifts 8 cm at the given speed (|action| per axis; 1 = 5 cm per step) and waits 5 steps. The cube counts
-as held if it is then more than 5 cm above its rest height and within 3 cm of the grip point. The script also
-reports how often the open fingers moved the cube by more than 5 mm on the way down (they touched it), how
-many of the lost cubes tilted by more than 30 degrees at some step after the fingers closed (they pivoted
-out between the pads rather than slid straight down), and what share of 200 episodes of uniform random actions raise the cube by more than 2 cm (the
-lifting data that exploration alone gives the buffer), and how hard the grip point accelerates under those
-actions (per 2 ms physics substep; the cube must be carried through these accelerations).
+A learning policy rarely closes the fingers exactly around the cube's centre. If one env held the cube only when
+the grip point is within a few millimetres of it, lifting would be rarer in its replay buffer and PickAndPlace
+slower to learn there. For each reset seed and each offset (dx, dy, dz) of the grip point from the cube's
+centre, a scripted sequence (`zarm_envs.scripted_grasp.grasp_trial`) opens the gripper above the offset point,
+comes down to it, closes for 5 steps, lifts 8 cm at the given speed (|action| per axis; 1 = 5 cm per step) and
+waits 5 steps. The cube counts as held if it is then more than 5 cm above its rest height and within 3 cm of the
+grip point. The script also reports how often the open fingers moved the cube by more than 5 mm on the way down
+(they touched it), how many of the lost cubes tilted by more than 30 degrees at some step after the fingers
+closed (they pivoted out between the pads rather than slid straight down), and what share of 200 episodes of
+uniform random actions raise the cube by more than 2 cm (the lifting data that exploration alone gives the
+buffer), and how hard the grip point accelerates under those actions (per 2 ms physics substep; the cube must be
+carried through these accelerations).
 """
 
 from __future__ import annotations
 
 import argparse
 import itertools
-import sys
-from pathlib import Path
 
 import gymnasium as gym
 import mujoco
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 import zarm_envs  # noqa: F401
-from zarm_envs.scripted import move_towards
+from zarm_envs.scripted_grasp import grasp_trial
 
-LIFT = 0.08
-HELD_HEIGHT = 0.05
-HELD_DISTANCE = 0.03
-TOUCHED = 0.005
 RANDOM_LIFT = 0.02
-TILTED_DEG = 30.0
-
-
-def cube_tilt_deg(env: gym.Env) -> float:
-    """Angle [deg] between the cube's z axis and the world's z axis."""
-    model, data = env.unwrapped.model, env.unwrapped.data
-    ids = [b for b in range(model.nbody) if model.body(b).name.split("/")[-1] == "cube"]
-    if len(ids) != 1:
-        raise ValueError(f"expected one body named cube, found {len(ids)}")
-    return float(np.degrees(np.arccos(np.clip(data.xmat[ids[0]][8], -1.0, 1.0))))
-
-
-def grasp_trial(env: gym.Env, seed: int, offset: np.ndarray, lift_speed: float) -> tuple[bool, bool, bool]:
-    """(held after the lift, cube touched on the way down, lost and tilted) for one reset seed and grip offset [m]."""
-    obs, _ = env.reset(seed=seed)
-    rest = obs["observation"][3:6].copy()
-    point = rest + offset
-    tilts = [0.0]
-
-    def run(target: np.ndarray, gripper: float, steps: int, speed: float = 1.0, until: float = 0.0) -> None:
-        nonlocal obs
-        for _ in range(steps):
-            grip = obs["observation"][0:3]
-            if until and np.linalg.norm(target - grip) < until:
-                return
-            obs, *_ = env.step(move_towards(grip, target, gripper, speed))
-            tilts.append(cube_tilt_deg(env))
-
-    run(point + [0.0, 0.0, 0.06], 1.0, 20, until=0.005)
-    run(point, 1.0, 10, until=0.003)
-    touched = bool(np.linalg.norm(obs["observation"][3:6] - rest) > TOUCHED)
-    del tilts[1:]
-    run(point, -1.0, 5)
-    run(point + [0.0, 0.0, LIFT], -1.0, int(np.ceil(LIFT / (0.05 * lift_speed))) + 2, speed=lift_speed)
-    run(point + [0.0, 0.0, LIFT], -1.0, 5)
-    o = obs["observation"]
-    held = bool(o[5] > rest[2] + HELD_HEIGHT and np.linalg.norm(o[3:6] - o[0:3]) < HELD_DISTANCE)
-    return held, touched, not held and max(tilts) > TILTED_DEG
+"""An episode of random actions lifts the cube if it rises more than this above its rest height [m]."""
 
 
 def random_lift_share(env: gym.Env, episodes: int) -> float:

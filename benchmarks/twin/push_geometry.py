@@ -1,6 +1,6 @@
 """ZArmPush-v0 success split by the task's geometry: can the TCP get behind the cube for a straight push?
 
-    python benchmarks/zarm_push_geometry.py [--episodes 200] [--checkpoint RUN_DIR ...]
+    python -m benchmarks.twin.push_geometry [--episodes 200] [--checkpoint RUN_DIR ...]
 
 The twin clips every TCP target to its workspace box (x -0.42..-0.17, y -0.15..0.15 m), and the cube and goal
 are drawn up to 0.10 m from the box centre. A straight push starts behind the cube, seen from the goal:
@@ -13,13 +13,11 @@ the final-step success of the scripted controller and of each trained checkpoint
 from __future__ import annotations
 
 import argparse
-import sys
-from pathlib import Path
+from collections.abc import Callable
 
 import gymnasium as gym
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 import zarm_envs  # noqa: F401
 from zarm_envs.envs.zarm import WORKSPACE_HIGH, WORKSPACE_LOW
 from zarm_envs.scripted import policy_for
@@ -38,7 +36,11 @@ def push_start_inside_box(cube_xy: np.ndarray, goal_xy: np.ndarray) -> bool:
     return bool(np.all(start >= WORKSPACE_LOW[:2]) and np.all(start <= WORKSPACE_HIGH[:2]))
 
 
-def checkpoint_policy(run_dir: str):
+Policy = Callable[[dict[str, np.ndarray]], np.ndarray]
+"""Observation dict -> action."""
+
+
+def checkpoint_policy(run_dir: str) -> tuple[Policy, str]:
     """A deterministic policy obs -> action from a zarm-train checkpoint, and its label."""
     from zarm_envs.trainer.policy import load_policy
 
@@ -58,7 +60,7 @@ def episode_classes(episodes: int) -> tuple[np.ndarray, np.ndarray]:
     return np.array(solved), np.array(inside)
 
 
-def final_success(policy, episodes: int) -> tuple[np.ndarray, np.ndarray]:
+def final_success(policy: Policy, episodes: int) -> tuple[np.ndarray, np.ndarray]:
     """Final-step success of ``policy`` on seeds 0..episodes-1, and per episode the cube's (distance to the
     goal at reset, closest distance during the episode, distance at the end) [m] in the table plane."""
     env = gym.make("ZArmPush-v0")
