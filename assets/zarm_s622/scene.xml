@@ -1,6 +1,10 @@
-<!-- The Z-Arm S622 alone on a floor, for viewing and for the model test. -->
+<!-- The Z-Arm S622 alone on a floor, for viewing and for the model test. The servos' velocity gains are
+     stiff: as the envs do, integrate them implicitly (explicit Euler diverges within 25 ms under random
+     set-points). The arm with its gripper on the envs' table: scene_tabletop.xml. -->
 <mujoco model="zarm_s622 scene">
   <include file="zarm_s622.xml"/>
+
+  <option timestep="0.002" integrator="implicitfast"/>
 
   <statistic center="-0.25 0 0.3" extent="0.9"/>
 
