@@ -23,40 +23,20 @@ the share in which the object rose by more than 2 cm at some step, and the succe
 goals less than 5 cm above the object's start (a push along the table can meet them, the success threshold
 being 5 cm) and goals 5 cm or more above it (only a lift meets them; PickAndPlace only).
 
-    python benchmarks/priority_focus.py /tmp/curves_fixbeta/push_ddpg/zarm_envs_FetchPush_v0_ddpg_pher-rank_s0 \\
+    python -m benchmarks.trainer.priority_focus /tmp/curves_fixbeta/push_ddpg/zarm_envs_FetchPush_v0_ddpg_pher-rank_s0 \\
         /tmp/curves_s1/push/zarm_envs_FetchPush_v0_ddpg_her_s1 --test-episodes 50
 """
 
 from __future__ import annotations
 
 import argparse
-import sys
-from pathlib import Path
 
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parent.parent))  # this checkout's zarm_envs
-
 from zarm_envs.trainer import checkpoint
+from zarm_envs.trainer.readouts import RAISE_CM, carrying
 
-RAISE_CM = 2.0  # an episode in which the object rose this far above its start height "raises" it
-HELD_CM = 3.0  # object centre within this distance of the grip point: in the gripper
 FULL_SPEED = 0.9  # a step whose largest |action| component (x, y, z) is at least this moves at full speed
-
-
-def carrying(episode: dict) -> tuple[bool, bool, np.ndarray]:
-    """(the object was held aloft at some step, it left the gripper after that, the actions of the held steps).
-
-    Held aloft: more than RAISE_CM above its start height and within HELD_CM of the grip point (observation
-    entries 0:3 grip, 3:6 object, the Fetch layout). Lost: at a later step more than HELD_CM from the grip.
-    """
-    grip, cube = episode["obs"][:, 0:3], episode["obs"][:, 3:6]
-    near = np.linalg.norm(cube - grip, axis=1) < HELD_CM * 1e-2
-    held = near & (cube[:, 2] > cube[0, 2] + RAISE_CM * 1e-2)
-    if not held.any():
-        return False, False, np.empty((0, 4))
-    first = int(np.argmax(held))
-    return True, bool((~near[first:]).any()), episode["actions"][held[:-1]]
 
 
 def sampling_probability(payload: dict, n_transitions: int) -> tuple[np.ndarray, np.ndarray | None]:
