@@ -1,6 +1,7 @@
-"""Models in the Menagerie manner: every scene survives 1 s of random control with no MuJoCo warning."""
+"""The envs' composed scenes in the Menagerie manner: 1 s of random control raises no MuJoCo warning.
 
-from pathlib import Path
+The model folders themselves (completeness, their own scenes) are tested in tests/test_model_folders.py.
+"""
 
 import mujoco
 import numpy as np
@@ -8,7 +9,6 @@ import pytest
 
 import zarm_envs
 from tests.conftest import make
-from zarm_envs._paths import assets_dir
 
 
 @pytest.mark.parametrize("env_id", zarm_envs.ENV_IDS)
@@ -33,30 +33,6 @@ def test_random_episodes_raise_no_warning(env_id):
         env.reset(seed=episode)
         for _ in range(50):
             env.step(rng.uniform(-1, 1, 4).astype(np.float32))  # raises SimulationUnstableError on a warning
-
-
-def test_every_mjcf_asset_compiles_alone():
-    for path in sorted(Path(assets_dir()).rglob("*.xml")):
-        mujoco.MjModel.from_xml_path(str(path))
-
-
-def test_robot_asset_folder_is_complete():
-    folder = assets_dir() / "fetch_gripper"
-    for name in ("fetch_gripper.xml", "README.md"):
-        assert (folder / name).is_file(), f"{folder} lacks {name}"
-
-
-@pytest.mark.parametrize("model", ["zarm_s622", "z_efg_100"])
-def test_menagerie_model_folder_is_complete(model):
-    folder = assets_dir() / model
-    for name in (f"{model}.xml", "README.md", "LICENSE", "CHANGELOG.md"):
-        assert (folder / name).is_file(), f"{folder} lacks {name}"
-    if model == "zarm_s622":
-        assert (folder / "scene.xml").is_file() and (folder / "zarm_s622.png").is_file()
-        for mesh in ("base", "shoulder", "upper_arm", "forearm", "wrist1", "wrist2", "wrist3"):
-            assert (folder / "assets" / f"{mesh}.stl").is_file()
-    readme = (folder / "README.md").read_text()
-    assert "| status |" in readme and "assumed" in readme
 
 
 def test_physics_options_match_the_anchor():

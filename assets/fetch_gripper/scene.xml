@@ -7,7 +7,7 @@
 
   <visual>
     <headlight diffuse="0.6 0.6 0.6" ambient="0.3 0.3 0.3" specular="0 0 0"/>
-    <global azimuth="140" elevation="-20"/>
+    <global azimuth="120" elevation="-20"/>
   </visual>
 
   <asset>
@@ -18,7 +18,11 @@
   </asset>
 
   <worldbody>
-    <light pos="0 0 1.5" dir="0 0 -1" directional="true"/>
+    <light pos="0.3 -0.3 1.5" dir="-0.2 0.2 -1" directional="true"/>
     <geom name="floor" pos="0 0 -0.1" size="0 0 0.05" type="plane" material="groundplane"/>
   </worldbody>
+
+  <keyframe>
+    <key name="half_open" qpos="0.025 0.025" ctrl="0.025 0.025"/>
+  </keyframe>
 </mujoco>
