@@ -17,7 +17,7 @@ def test_object_slices(env_id):
         o = obs["observation"]
         np.testing.assert_allclose(o[6:9], o[3:6] - o[0:3], atol=1e-15)
         np.testing.assert_array_equal(obs["achieved_goal"], o[3:6])
-        np.testing.assert_allclose(o[3:6], data.site("cube/center").xpos, atol=1e-12)
+        np.testing.assert_allclose(o[3:6], data.site(f"{env.unwrapped.task.table_object.prefix}/center").xpos, atol=1e-12)
         np.testing.assert_allclose(o[0:3], data.site(grip_site(env_id)).xpos, atol=1e-12)
         obs, *_ = env.step(action)
 

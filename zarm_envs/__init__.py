@@ -15,19 +15,20 @@ __version__ = "0.1.0"
 
 MAX_EPISODE_STEPS = 50
 
-_TASKS = {"Reach": "reach", "Push": "push", "PickAndPlace": "pick_and_place"}
+_TASKS = {"Reach": "reach", "Push": "push", "Slide": "slide", "PickAndPlace": "pick_and_place"}
 
 ENV_IDS: list[str] = []
 """Every id registered on import; tests iterate over it."""
 
 _ROBOTS = {
-    "zarm_envs/Fetch{task}{reward}-v0": "zarm_envs.envs.fetch:FetchEnv",
-    "ZArm{task}{reward}-v0": "zarm_envs.envs.zarm:ZArmEnv",
+    "zarm_envs/Fetch{task}{reward}-v0": ("zarm_envs.envs.fetch:FetchEnv", tuple(_TASKS)),
+    "ZArm{task}{reward}-v0": ("zarm_envs.envs.zarm:ZArmEnv", ("Reach", "Push", "PickAndPlace")),
 }
-"""Id pattern -> entry point of each robot (Fetch-equivalent hand, Z-Arm S622 twin)."""
+"""Id pattern -> entry point of each robot (Fetch-equivalent hand, Z-Arm S622 twin) and its tasks."""
 
-for _pattern, _entry_point in _ROBOTS.items():
-    for _name, _task in _TASKS.items():
+for _pattern, (_entry_point, _names) in _ROBOTS.items():
+    for _name in _names:
+        _task = _TASKS[_name]
         for _suffix, _reward in (("", "sparse"), ("Dense", "dense")):
             _id = _pattern.format(task=_name, reward=_suffix)
             _register(

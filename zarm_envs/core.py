@@ -12,8 +12,8 @@ import numpy as np
 from gymnasium.utils import EzPickle
 
 from zarm_envs.errors import InvalidActionError, InvalidOptionError, SimulationUnstableError
+from zarm_envs.observation import ObservationBuilder, Part, sensor, sensors
 from zarm_envs.rendering import SceneRenderer
-from zarm_envs.rotations import euler_xyz_from_matrix
 from zarm_envs.scene import TabletopScene
 
 ACTION_SCALE = 0.05
@@ -38,14 +38,8 @@ class GripperSensors:
     finger_vel: tuple[str, str]
 
 
-@dataclass(frozen=True)
-class ObjectSensors:
-    """Names of the sensors and site through which a task reports its object."""
-
-    pos: str
-    linvel: str
-    angvel: str
-    site: str
+GRIP_POS, GRIPPER_STATE, GRIP_VELP, GRIPPER_VEL = "grip_pos", "gripper_state", "grip_velp", "gripper_vel"
+"""Names of the observation parts every robot declares (Fetch's names), for tasks to order and refer to."""
 
 
 class Robot(ABC):
@@ -82,15 +76,28 @@ class Robot(ABC):
         """Robot-specific entries of the step's `info` (none by default)."""
         return {}
 
+    def observation_parts(self) -> dict[str, Part]:
+        """The robot's observation parts: grip position [m], finger positions [m], and their velocities
+        (multiplied by dt: displacements per step)."""
+        s = self.sensors
+        return {
+            GRIP_POS: sensor(s.grip_pos, 3),
+            GRIPPER_STATE: sensors(s.finger_pos, 1),
+            GRIP_VELP: sensor(s.grip_linvel, 3, per_step=True),
+            GRIPPER_VEL: sensors(s.finger_vel, 1, per_step=True),
+        }
+
 
 class Task(ABC):
     """A goal task: its scene objects, start and goal sampling, achieved goal, reward and success."""
 
-    has_object: bool
     uses_gripper: bool
     reward_type: str
     distance_threshold: float = 0.05
-    object_sensors: ObjectSensors | None = None
+    observation_order: tuple[str, ...] = (GRIP_POS, GRIPPER_STATE, GRIP_VELP, GRIPPER_VEL)
+    """The observation's parts in order: the robot's (see `Robot.observation_parts`) and the task's."""
+    achieved_goal_part: str = GRIP_POS
+    """The observation part that is the achieved goal."""
 
     def __init__(self, reward_type: str = "sparse", distance_threshold: float = 0.05) -> None:
         if reward_type not in ("sparse", "dense"):
@@ -125,6 +132,10 @@ class Task(ABC):
         """The `reset(options=...)` keys this task accepts."""
         return frozenset({"goal"})
 
+    def observation_parts(self) -> dict[str, Part]:
+        """The task's own observation parts (none by default)."""
+        return {}
+
     @staticmethod
     def goal_distance(achieved_goal: np.ndarray, desired_goal: np.ndarray) -> np.ndarray:
         """Euclidean distance [m] over the last axis, for any leading batch shape."""
@@ -152,9 +163,10 @@ class Task(ABC):
 class RobotTaskEnv(gym.Env, EzPickle):
     """A Gymnasium-Robotics goal env made of a Robot, a Task and a TabletopScene.
 
-    Observation (`observation` key) follows the Fetch layout; see the README for each slice.
-    Positions and velocities are read from sensors computed at the start of the last physics
-    substep (as the anchor's PickAndPlace does); velocities are multiplied by the control step dt.
+    The observation (`observation` key) lists the robot's and the task's declared parts in the task's
+    `observation_order` (the Fetch layout for our tasks; docs/envs.md gives each slice). Positions and
+    velocities are read from sensors computed at the start of the last physics substep (as the anchor's
+    PickAndPlace does); velocities are multiplied by the control step dt.
     """
 
     metadata: ClassVar[dict[str, Any]] = {"render_modes": ["human", "rgb_array", "depth_array"], "render_fps": 25}
@@ -192,11 +204,14 @@ class RobotTaskEnv(gym.Env, EzPickle):
         self._check_warnings("while settling the start state")
         self._start_state = np.empty(mujoco.mj_stateSize(self.model, _STATE_SPEC))
         mujoco.mj_getState(self.model, self.data, self._start_state, _STATE_SPEC)
-        self._build_observation_index()
-        self.initial_gripper_xpos = self.data.sensordata[self._grip_adr : self._grip_adr + 3].copy()
+        self._observe = ObservationBuilder(
+            self.model, {**robot.observation_parts(), **task.observation_parts()}, task.observation_order, self.dt
+        )
+        self._goal_slice = self._observe.slices[task.achieved_goal_part]
+        self.initial_gripper_xpos = self._observe(self.data)[self._observe.slices[GRIP_POS]].copy()
         self.goal = np.zeros(3)
 
-        n_obs, bound = (25 if task.has_object else 10), OBSERVATION_BOUND
+        n_obs, bound = self._observe.size, OBSERVATION_BOUND
         self.action_space = gym.spaces.Box(-1.0, 1.0, shape=(4,), dtype=np.float32)
         self.observation_space = gym.spaces.Dict(
             {
@@ -278,39 +293,8 @@ class RobotTaskEnv(gym.Env, EzPickle):
                 "(call reset())"
             )
 
-    def _build_observation_index(self) -> None:
-        m, s = self.model, self.robot.sensors
-
-        def adr(name: str, n: int) -> list[int]:
-            sensor = m.sensor(name)
-            if sensor.dim[0] != n:
-                raise ValueError(f"sensor {name!r} has dimension {sensor.dim[0]}, expected {n}")
-            return list(range(sensor.adr[0], sensor.adr[0] + n))
-
-        grip, grip_vel = adr(s.grip_pos, 3), adr(s.grip_linvel, 3)
-        fingers = adr(s.finger_pos[0], 1) + adr(s.finger_pos[1], 1)
-        finger_vel = adr(s.finger_vel[0], 1) + adr(s.finger_vel[1], 1)
-        self._grip_adr = grip[0]
-        if self.task.has_object:
-            o = self.task.object_sensors
-            obj = adr(o.pos, 3)
-            # 0:3 grip, 3:6 object, 6:9 object - grip, 9:11 fingers, 11:14 euler (filled separately),
-            # 14:17 object vel - grip vel, 17:20 object angular vel, 20:23 grip vel, 23:25 finger vel.
-            index = grip + obj + obj + fingers + obj + adr(o.linvel, 3) + adr(o.angvel, 3) + grip_vel + finger_vel
-            self._object_site = m.site(o.site).id
-            self._vel_start, self._goal_slice = 14, slice(3, 6)
-        else:
-            index = grip + fingers + grip_vel + finger_vel
-            self._vel_start, self._goal_slice = 5, slice(0, 3)
-        self._obs_index = np.array(index, dtype=np.intp)
-
     def _observation(self) -> dict[str, np.ndarray]:
-        obs = self.data.sensordata.take(self._obs_index)
-        if self.task.has_object:
-            obs[6:9] -= obs[0:3]
-            obs[14:17] -= obs[20:23]
-            obs[11:14] = euler_xyz_from_matrix(self.data.site_xmat[self._object_site].tolist())
-        obs[self._vel_start :] *= self.dt
+        obs = self._observe(self.data)
         return {
             "observation": obs,
             "achieved_goal": obs[self._goal_slice].copy(),

@@ -19,10 +19,13 @@ class Table:
     Attributes:
         center: centre of the box in world coordinates [m].
         half_size: half extents of the box [m]; the top is at center z + half_size z.
+        friction: the table's (sliding, torsional, rolling) friction; None keeps MuJoCo's default (1, 0.005,
+            0.0001).
     """
 
     center: tuple[float, float, float]
     half_size: tuple[float, float, float]
+    friction: tuple[float, float, float] | None = None
 
     @property
     def top_z(self) -> float:
@@ -63,6 +66,8 @@ class TabletopScene:
         self.root = mjcf.from_path(str(asset_path("scenes/tabletop.xml")))
         self.root.find("body", "table").pos = table.center
         self.root.find("geom", "table_top").size = table.half_size
+        if table.friction is not None:
+            self.root.find("geom", "table_top").friction = table.friction
         self.root.find("geom", "floor").pos = (0.0, 0.0, table.center[2] - table.half_size[2])
 
     def attach(

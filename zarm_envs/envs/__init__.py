@@ -1,1 +1,1 @@
-"""Concrete envs: wiring of one robot, the tasks and a scene. No logic lives here."""
+"""Concrete envs: one class per robot, a spec table of its task setups (`tabletop_env.TaskSetup`)."""

@@ -28,6 +28,8 @@ class FetchGripper(Robot):
     Args:
         start_target: where the grip site is commanded [m, world] while the start state settles.
             A target below the table top leaves the fingers resting on it (the anchor's Push start).
+        robot_offset: where the (unmodelled) arm stands relative to the Reach/Push/PickAndPlace scenes [m];
+            the workspace box moves with it.
     """
 
     sensors = GripperSensors(
@@ -36,13 +38,19 @@ class FetchGripper(Robot):
         finger_pos=(f"{_PREFIX}/right_finger_pos", f"{_PREFIX}/left_finger_pos"),
         finger_vel=(f"{_PREFIX}/right_finger_vel", f"{_PREFIX}/left_finger_vel"),
     )
-    workspace_low = np.array([1.0, 0.35, 0.3])
-    workspace_high = np.array([1.75, 1.15, 1.0])
+    WORKSPACE_LOW = (1.0, 0.35, 0.3)
+    WORKSPACE_HIGH = (1.75, 1.15, 1.0)
+    """The box [m, world] the hand target is clipped to: what the Fetch arm reaches over its table."""
 
-    def __init__(self, start_target: tuple[float, float, float]) -> None:
+    def __init__(
+        self, start_target: tuple[float, float, float], robot_offset: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    ) -> None:
         self.start_target = np.asarray(start_target, dtype=np.float64)
         if self.start_target.shape != (3,):
             raise ValueError(f"start_target must be 3 numbers, got {start_target!r}")
+        offset = np.asarray(robot_offset, dtype=np.float64)
+        self.workspace_low = np.add(self.WORKSPACE_LOW, offset)
+        self.workspace_high = np.add(self.WORKSPACE_HIGH, offset)
         self.block_gripper = True
 
     def attach(self, scene: TabletopScene, block_gripper: bool) -> None:

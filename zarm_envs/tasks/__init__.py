@@ -3,5 +3,6 @@
 from zarm_envs.tasks.pick_and_place import PickAndPlaceTask
 from zarm_envs.tasks.push import PushTask
 from zarm_envs.tasks.reach import ReachTask
+from zarm_envs.tasks.slide import SlideTask
 
-__all__ = ["PickAndPlaceTask", "PushTask", "ReachTask"]
+__all__ = ["PickAndPlaceTask", "PushTask", "ReachTask", "SlideTask"]

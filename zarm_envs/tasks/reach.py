@@ -20,7 +20,6 @@ class ReachTask(Task):
         target_range: half width of the goal box around the start grip position [m].
     """
 
-    has_object = False
     uses_gripper = False
 
     def __init__(self, reward_type: str = "sparse", target_range: float = 0.15, distance_threshold: float = 0.05):
