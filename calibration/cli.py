@@ -1,6 +1,7 @@
 """`zarm-calibrate`: fit a camera-to-base calibration, draw detection overlays, render synthetic datasets.
 
     zarm-calibrate fit DIR -o calibration.yaml      detect, fit, write calibration.yaml + calibration.json
+                                                    + twin_camera.json (the twin's camera description)
     zarm-calibrate detect DIR [-o DIR/overlays]     overlay images: detected corners, reprojected target
     zarm-calibrate synth OUT --views 15 --target apriltag|charuco --noise-px 0.5
                                                     ground-truth dataset rendered from the Z-Arm twin
@@ -25,6 +26,8 @@ def _parser() -> argparse.ArgumentParser:
     f.add_argument("folder", type=Path)
     f.add_argument("-o", "--output", type=Path, default=Path("calibration.yaml"),
                    help="output YAML (a .json beside it) [default: calibration.yaml]")
+    f.add_argument("--camera-output", type=Path, default=None,
+                   help="the twin's camera file (ZArmEnv(camera=...)) [default: twin_camera.json beside the YAML]")
     f.add_argument("--no-holdout", action="store_true", help="skip the leave-one-out hold-out error")
     f.add_argument("--strict", action="store_true", help="exit with status 3 when the fit has warnings")
     f.add_argument("--robot-noise-mm", type=float, default=0.0,
@@ -64,14 +67,14 @@ def main(argv: list[str] | None = None) -> int:
 
 
 def _fit(args: argparse.Namespace) -> int:
-    from calibration.io import write_calibration
+    from calibration.output import write_calibration
     from calibration.pipeline import calibrate
     from calibration.solver import FitOptions
 
     options = FitOptions(holdout=not args.no_holdout, robot_sigma_m=args.robot_noise_mm * 1e-3,
                          robot_sigma_deg=args.robot_noise_deg)
     result, content = calibrate(args.folder, options)
-    yaml_path, json_path = write_calibration(args.output, content)
+    yaml_path, json_path, camera_path = write_calibration(args.output, content, args.camera_output)
     t = result.T_base_camera[:3, 3]
     print(f"T_base_camera translation [m]: {t[0]:.4f} {t[1]:.4f} {t[2]:.4f}")
     print(f"expected 1-sigma error: {result.sigma_camera_mm:.2f} mm, {result.sigma_camera_deg:.3f} deg")
@@ -80,7 +83,7 @@ def _fit(args: argparse.Namespace) -> int:
     print(f"closed-form spread: {result.closed_form_spread_mm:.1f} mm, {result.closed_form_spread_deg:.2f} deg")
     for w in result.warnings:
         print(f"warning: {w}", file=sys.stderr)
-    print(f"wrote {yaml_path} and {json_path}")
+    print(f"wrote {yaml_path}, {json_path} and {camera_path}")
     return 3 if (args.strict and result.warnings) else 0
 
 

@@ -7,7 +7,7 @@ from collections.abc import Sequence
 import cv2
 import numpy as np
 
-from calibration.transforms import rotation_angle, rotation_distance
+from zarm_envs.rotations import rotation_angle, rotation_distance
 
 
 def rotation_diversity(T_base_flange: Sequence[np.ndarray]) -> tuple[float, float]:

@@ -9,15 +9,15 @@ Input folder:
                       scalar last; `image` relative to the folder; when the pose cells of a row are empty the
                       j1..j6 joint angles [rad] go through the twin's forward kinematics.
 
-Output: `calibration.yaml` and the same content as `calibration.json` (see `result_to_dict`).
+Output: `calibration.output` writes calibration.yaml, calibration.json and the twin's camera file.
 """
 
 from __future__ import annotations
 
 import csv
-import json
 from collections.abc import Callable
 from dataclasses import dataclass
+from io import StringIO
 from pathlib import Path
 from typing import Any
 
@@ -26,20 +26,13 @@ import yaml
 
 from calibration.camera import CameraIntrinsics
 from calibration.errors import CalibrationError, DatasetError
-from calibration.mujoco_camera import mujoco_camera
 from calibration.targets import Target, target_from_dict
-from calibration.transforms import make_T, matrix_to_quat_xyzw, quat_xyzw_to_matrix
+from calibration.transforms import make_T
+from zarm_envs.atomic_write import write_text_atomic
+from zarm_envs.rotations import matrix_to_quat_xyzw, quat_xyzw_to_matrix
 
 POSE_COLUMNS = ("x", "y", "z", "qx", "qy", "qz", "qw")
 JOINT_COLUMNS = tuple(f"j{i}" for i in range(1, 7))
-FORMAT = "zarm-calibration/1"
-CONVENTION = ("T_a_b maps points in frame b into frame a (p_a = T_a_b p_b). Frames: base = robot base (the "
-              "controller's and the twin's base frame); flange = robot flange (attachment_site, z out of the "
-              "flange); camera = OpenCV optical frame (x right, y down, z forward); target = the calibration "
-              "target (centre, x right, y up on the printed face, z out of the face). Metres; quaternions "
-              "are Hamilton, scalar last (x, y, z, w); angles in deg only where a key says _deg.")
-
-
 @dataclass(frozen=True)
 class PoseRow:
     """One row of robot_poses.csv.
@@ -216,91 +209,19 @@ def flange_poses(dataset: Dataset, fk: Callable[[np.ndarray], np.ndarray] | None
             out.append(r.T_base_flange)
             continue
         if fk is None:
-            from calibration.kinematics import ForwardKinematics
+            from zarm_envs.twin import ForwardKinematics
 
             fk = ForwardKinematics().T_base_flange
         out.append(fk(r.q))
     return out
 
 
-def transform_dict(T: np.ndarray) -> dict[str, Any]:
-    """`matrix` (4x4 list), `translation_m`, `quaternion_xyzw` of a transform."""
-    return {"matrix": np.asarray(T, float).tolist(), "translation_m": T[:3, 3].tolist(),
-            "quaternion_xyzw": matrix_to_quat_xyzw(T[:3, :3]).tolist()}
-
-
-def result_to_dict(result, camera: CameraIntrinsics, target: Target, source: str = "") -> dict[str, Any]:
-    """The calibration file content of a `FitResult` (plain lists and numbers)."""
-    cam = mujoco_camera(result.T_base_camera, camera.K, camera.width, camera.height)
-
-    def num(x: float) -> float | None:
-        return None if not np.isfinite(x) else float(round(x, 6))
-
-    return {
-        "format": FORMAT,
-        "convention": CONVENTION,
-        "source": source,
-        "camera": camera.to_dict(),
-        "target": target.to_dict(),
-        "T_base_camera": transform_dict(result.T_base_camera),
-        "T_flange_target": transform_dict(result.T_flange_target),
-        "expected_error_1sigma": {
-            "camera_translation_mm": num(result.sigma_camera_mm),
-            "camera_rotation_deg": num(result.sigma_camera_deg),
-            "target_translation_mm": num(result.sigma_target_mm),
-            "target_rotation_deg": num(result.sigma_target_deg),
-            "robot_pose_noise_modelled": {"translation_mm": result.robot_noise[0] * 1e3,
-                                          "rotation_deg": result.robot_noise[1]},
-            "note": ("RMS of the 3-D error from the fit covariance (J^T J)^-1 s^2; "
-                     + ("includes the modelled robot pose noise; " if any(result.robot_noise) else
-                        "pixel noise only (robot pose noise not modelled: see --robot-noise-mm); ")
-                     + "intrinsics errors come on top"),
-        },
-        "residuals": {
-            "rms_px": num(result.rms_px),
-            "max_px": num(result.max_px),
-            "holdout_rms_px": num(result.holdout_rms_px),
-            "views_used": result.views_used,
-            "views_total": len(result.views),
-            "closed_form_spread": {
-                "translation_mm": num(result.closed_form_spread_mm),
-                "rotation_deg": num(result.closed_form_spread_deg),
-                "methods": {m: transform_dict(T)["translation_m"] for m, T in result.closed_form.items()},
-                "initial_method": result.initial_method,
-            },
-        },
-        "views": [{"image": v.name, "used": v.used, "reason": v.reason, "corners": v.corners,
-                   "rms_px": num(v.rms_px), "max_px": num(v.max_px), "holdout_rms_px": num(v.holdout_rms_px)}
-                  for v in result.views],
-        "warnings": list(result.warnings),
-        "mujoco_camera": {
-            "parent_frame": "base",
-            "pos": list(cam.pos), "quat_wxyz": list(cam.quat), "xyaxes": list(cam.xyaxes),
-            "resolution": list(cam.resolution), "focalpixel": list(cam.focalpixel),
-            "principalpixel": list(cam.principalpixel), "sensorsize": list(cam.sensorsize), "fovy_deg": cam.fovy,
-            "note": "MuJoCo camera convention (looks along -z, y up); principalpixel = ((W-1)/2 - cx, (H-1)/2 - cy); "
-                    "renders are undistorted (D is not applied)",
-        },
-    }
-
-
-def write_calibration(path: str | Path, content: dict[str, Any]) -> tuple[Path, Path]:
-    """Write `content` to `path` (YAML) and beside it as JSON (same stem). Returns both paths."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text("# zarm-calibrate result; frames and units: see 'convention'.\n"
-                    + yaml.safe_dump(content, sort_keys=False, default_flow_style=None, width=120))
-    json_path = path.with_suffix(".json")
-    json_path.write_text(json.dumps(content, indent=2))
-    return path, json_path
-
-
 def write_dataset_files(folder: Path, camera: CameraIntrinsics, target: Target, rows: list[dict[str, Any]]) -> None:
     """Write camera.yaml, target.yaml and robot_poses.csv of an input folder (rows: image, T or q)."""
     folder.mkdir(parents=True, exist_ok=True)
-    (folder / "camera.yaml").write_text(yaml.safe_dump(camera.to_dict(), sort_keys=False, default_flow_style=None))
-    (folder / "target.yaml").write_text(yaml.safe_dump(target.to_dict(), sort_keys=False, default_flow_style=None))
-    with (folder / "robot_poses.csv").open("w", newline="") as f:
+    for name, content in (("camera.yaml", camera.to_dict()), ("target.yaml", target.to_dict())):
+        write_text_atomic(folder / name, yaml.safe_dump(content, sort_keys=False, default_flow_style=None))
+    with StringIO(newline="") as f:
         w = csv.writer(f)
         with_joints = any(r.get("q") is not None for r in rows)
         w.writerow(["image", *POSE_COLUMNS, *(JOINT_COLUMNS if with_joints else ())])
@@ -311,3 +232,4 @@ def write_dataset_files(folder: Path, camera: CameraIntrinsics, target: Target, 
             q = r.get("q")
             joint_cells = [repr(float(x)) for x in q] if q is not None else ([""] * 6 if with_joints else [])
             w.writerow([r["image"], *pose_cells, *joint_cells])
+        write_text_atomic(folder / "robot_poses.csv", f.getvalue())

@@ -8,7 +8,8 @@ from typing import Any, NamedTuple
 import numpy as np
 
 from calibration.detection import Detection, Detector
-from calibration.io import Dataset, PoseRow, flange_poses, read_dataset, read_image, result_to_dict
+from calibration.io import Dataset, PoseRow, flange_poses, read_dataset, read_image
+from calibration.output import result_to_dict
 from calibration.solver import FitOptions, FitResult, View, fit
 
 

@@ -16,7 +16,8 @@ from scipy.optimize import least_squares
 
 from calibration.camera import CameraIntrinsics, project
 from calibration.errors import SolverError
-from calibration.transforms import invert, make_T, rotvec_to_matrix, rotvecs_to_matrices, transform_points
+from calibration.transforms import invert, make_T, transform_points
+from zarm_envs.rotations import rotvec_to_matrix, rotvecs_to_matrices
 
 
 class View(NamedTuple):

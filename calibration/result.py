@@ -1,6 +1,6 @@
-"""A calibration file loaded for use: the fitted transforms, intrinsics and a ready MuJoCo camera.
+"""A calibration file loaded for use: the fitted transforms, intrinsics and the twin's camera description.
 
-Needs only numpy and PyYAML (no OpenCV), so the twin can load calibrations cheaply.
+Needs only numpy and PyYAML (no OpenCV), so calibrations load cheaply.
 """
 
 from __future__ import annotations
@@ -14,8 +14,8 @@ import numpy as np
 import yaml
 
 from calibration.errors import DatasetError
-from calibration.mujoco_camera import MujocoCamera, mujoco_camera
 from calibration.transforms import check_transform, invert, transform_points
+from zarm_envs.twin import CameraDescription
 
 
 @dataclass(frozen=True)
@@ -73,8 +73,8 @@ class Calibration:
             raise ValueError(f"points must be (N, 3), got shape {p.shape}")
         return transform_points(self.T_camera_base, p)
 
-    def mujoco_camera(self, T_parent_base: np.ndarray | None = None) -> MujocoCamera:
-        """The MuJoCo `<camera>` that reproduces this camera (pose and pinhole intrinsics).
+    def camera_description(self, T_parent_base: np.ndarray | None = None) -> CameraDescription:
+        """The twin's description of this camera: a MuJoCo `<camera>` with its pose and pinhole intrinsics.
 
         Args:
             T_parent_base: pose of the robot base in the frame of the body the camera is added to; default
@@ -82,10 +82,13 @@ class Calibration:
                 world origin).
 
         Returns:
-            A `MujocoCamera`; `.mjcf_attributes()` gives the keyword arguments of the MJCF `<camera>`.
+            A `CameraDescription`; `.mjcf_attributes()` gives the keyword arguments of the MJCF `<camera>`,
+            `.save(path)` writes the camera file `ZArmEnv(camera=path)` reads.
         """
-        T = self.T_base_camera if T_parent_base is None else check_transform(T_parent_base, "T_parent_base") @ self.T_base_camera
-        return mujoco_camera(T, self.K, self.width, self.height)
+        T = self.T_base_camera
+        if T_parent_base is not None:
+            T = check_transform(T_parent_base, "T_parent_base") @ T
+        return CameraDescription.from_opencv(T, self.K, self.width, self.height)
 
 
 def load(path: str | Path) -> Calibration:
@@ -102,6 +105,16 @@ def load(path: str | Path) -> Calibration:
         data = json.loads(text) if path.suffix.lower() == ".json" else yaml.safe_load(text)
     except (yaml.YAMLError, json.JSONDecodeError, UnicodeDecodeError) as exc:
         raise DatasetError(f"{path}: cannot be parsed ({exc})") from None
+    return calibration_from_content(data, path)
+
+
+def calibration_from_content(data: Any, path: Path | None = None) -> Calibration:
+    """A `Calibration` from the parsed content of a calibration file (`path`, if given, names it in errors).
+
+    Raises:
+        DatasetError: a field is missing or malformed.
+    """
+    where = "calibration content" if path is None else path
     try:
         cam = data["camera"]
         return Calibration(
@@ -112,6 +125,6 @@ def load(path: str | Path) -> Calibration:
             expected_error=dict(data.get("expected_error_1sigma") or {}),
             warnings=tuple(data.get("warnings") or ()), path=path)
     except (KeyError, TypeError) as exc:
-        raise DatasetError(f"{path}: not a calibration file (missing or malformed {exc})") from None
+        raise DatasetError(f"{where}: not a calibration file (missing or malformed {exc})") from None
     except ValueError as exc:
-        raise DatasetError(f"{path}: {exc}") from None
+        raise DatasetError(f"{where}: {exc}") from None

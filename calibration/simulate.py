@@ -15,7 +15,8 @@ import numpy as np
 from calibration.camera import CameraIntrinsics
 from calibration.problem import View
 from calibration.targets import Target
-from calibration.transforms import invert, make_T, rotvec_to_matrix, transform_points
+from calibration.transforms import invert, make_T, transform_points
+from zarm_envs.rotations import rotvec_to_matrix
 
 WORKSPACE_CENTRE = np.array([-0.35, 0.0, 0.25])
 """A point in front of the Z-Arm S622 the camera looks at, base frame [m]."""

@@ -2,7 +2,7 @@
 
 Scene (dm_control.mjcf): the robot-only MJCF at the world origin (world = base frame), a thin slab on
 `attachment_site` whose front face carries the target image (mesh with explicit texture coordinates), and a
-fixed camera placed with `calibration.mujoco_camera` from a T_base_camera and intrinsics. Flange poses follow
+fixed camera placed by `zarm_envs.twin.CameraDescription` from a T_base_camera and intrinsics. Flange poses follow
 the view plan of `calibration.simulate` (default "grid": five image positions x depths 0.7 / 0.9 / 1.1 m,
 tilted 30-45 deg in every direction; or "random") and are reached by numerical IK on the twin; views that are
 unreachable, below the table or not fully detected (occluded by the arm) are redrawn.
@@ -22,22 +22,17 @@ import cv2
 import mujoco
 import numpy as np
 from dm_control import mjcf
-from scipy.optimize import least_squares
 
 from calibration.camera import CameraIntrinsics
 from calibration.detection import Detector
-from calibration.kinematics import FLANGE_SITE, JOINT_NAMES, ZARM_MODEL
-from calibration.mujoco_camera import mujoco_camera
+from calibration.kinematics import solve_flange_ik
 from calibration.simulate import PLAN_SHRINK, planned_target_pose, random_mounts, random_target_pose
 from calibration.targets import Target
-from calibration.transforms import (
-    invert,
-    make_T,
-    matrix_to_quat_xyzw,
-    matrix_to_rotvec,
-    transform_points,
-    xyzw_to_wxyz,
-)
+from calibration.transforms import invert, make_T, transform_points
+from zarm_envs.atomic_write import write_bytes_atomic, write_text_atomic
+from zarm_envs.rotations import matrix_to_quat_wxyz
+from zarm_envs.twin import FLANGE_SITE, JOINT_NAMES, CameraDescription, ForwardKinematics, robot_model_path
+from zarm_envs.twin.camera import OPENCV_TO_MUJOCO
 
 CAMERA_NAME = "calibration_camera"
 TARGET_BODY = "target"
@@ -67,7 +62,7 @@ def target_model(target: Target, T_flange_target: np.ndarray, texture_px: int = 
     model.asset.add("mesh", name="target_slab", vertex=vertex.ravel().tolist(), face=face,
                     texcoord=texcoord.ravel().tolist())
     body = model.worldbody.add("body", name=TARGET_BODY, pos=T_flange_target[:3, 3].tolist(),
-                               quat=xyzw_to_wxyz(matrix_to_quat_xyzw(T_flange_target[:3, :3])).tolist())
+                               quat=matrix_to_quat_wxyz(T_flange_target[:3, :3]).tolist())
     body.add("geom", name="target_face", type="mesh", mesh="target_slab", material="target_mat",
              contype=0, conaffinity=0, mass=0.01)
     return model
@@ -87,16 +82,14 @@ def build_scene(target: Target, camera: CameraIntrinsics, T_base_camera: np.ndar
                    rgb2=[0.45, 0.45, 0.45], width=8, height=8)
     tmodel = target_model(target, T_flange_target)
     if arm:
-        from zarm_envs._paths import asset_path
-
-        robot = mjcf.from_path(str(asset_path(ZARM_MODEL)))
+        robot = mjcf.from_path(str(robot_model_path()))
         robot.find("site", FLANGE_SITE).attach(tmodel)
         root.worldbody.attach(robot)
     else:
         flange = root.worldbody.add("body", name="flange", mocap=True)
         flange.add("site", name=FLANGE_SITE, size=[0.002]).attach(tmodel)
-    cam = mujoco_camera(T_base_camera, camera.K, camera.width, camera.height)
-    root.worldbody.add("camera", name=CAMERA_NAME, **cam.mjcf_attributes())
+    description = CameraDescription.from_opencv(T_base_camera, camera.K, camera.width, camera.height)
+    root.worldbody.add("camera", name=CAMERA_NAME, **description.mjcf_attributes())
     return root
 
 
@@ -123,7 +116,7 @@ class TwinRenderer:
     def set_flange(self, T_base_flange: np.ndarray) -> None:
         """Put the mocap flange (scene without arm) at a pose and update kinematics."""
         self.data.mocap_pos[0] = T_base_flange[:3, 3]
-        self.data.mocap_quat[0] = xyzw_to_wxyz(matrix_to_quat_xyzw(T_base_flange[:3, :3]))
+        self.data.mocap_quat[0] = matrix_to_quat_wxyz(T_base_flange[:3, :3])
         mujoco.mj_kinematics(self.model, self.data)
 
     def render(self) -> np.ndarray:
@@ -144,32 +137,11 @@ class TwinRenderer:
         """The compiled camera's pose, converted to the OpenCV optical frame."""
         mujoco.mj_comPos(self.model, self.data)
         mujoco.mj_camlight(self.model, self.data)
-        R = self.data.cam_xmat[self.cam_id].reshape(3, 3) @ np.diag([1.0, -1.0, -1.0])
+        R = self.data.cam_xmat[self.cam_id].reshape(3, 3) @ OPENCV_TO_MUJOCO
         return make_T(R, self.data.cam_xpos[self.cam_id])
 
     def close(self) -> None:
         self.renderer.close()
-
-
-def solve_ik(renderer: TwinRenderer, T_base_flange: np.ndarray, rng: np.random.Generator, tries: int = 8
-             ) -> np.ndarray | None:
-    """Joint angles [rad] that put the flange at `T_base_flange` within 1e-7, or None."""
-    lo = renderer.model.jnt_range[[renderer.model.jnt_qposadr.tolist().index(a) for a in renderer.qpos_adr], 0]
-    hi = renderer.model.jnt_range[[renderer.model.jnt_qposadr.tolist().index(a) for a in renderer.qpos_adr], 1]
-    home = np.array([0.0, -1.5708, 1.5708, -1.5708, -1.5708, 0.0])
-
-    def residual(q: np.ndarray) -> np.ndarray:
-        renderer.set_joints(q)
-        T = renderer.T_base_flange()
-        return np.concatenate([T[:3, 3] - T_base_flange[:3, 3],
-                               0.2 * matrix_to_rotvec(T_base_flange[:3, :3].T @ T[:3, :3])])
-
-    for k in range(tries):
-        q0 = np.clip(home + (rng.uniform(-1.5, 1.5, 6) if k else 0.0), lo + 1e-3, hi - 1e-3)
-        sol = least_squares(residual, q0, bounds=(lo, hi), xtol=1e-14, ftol=1e-14, gtol=1e-14, max_nfev=300)
-        if np.max(np.abs(residual(sol.x))) < 1e-7:
-            return sol.x
-    return None
 
 
 def displacement_noise(image: np.ndarray, sigma_px: float, rng: np.random.Generator,
@@ -217,6 +189,7 @@ def render_dataset(target: Target, camera: CameraIntrinsics, n_views: int, noise
     rng = np.random.default_rng(seed)
     T_base_camera, T_flange_target = random_mounts(rng, distance_m)
     twin = TwinRenderer(build_scene(target, camera, T_base_camera, T_flange_target), camera)
+    fk = ForwardKinematics()
     detector = Detector(target, camera.K, camera.D)
     corners = target.object_points(np.arange(target.max_corners))
     phase = rng.uniform(0.0, 2 * np.pi) if plan == "grid" else 0.0  # "random" keeps the earlier draws
@@ -224,7 +197,7 @@ def render_dataset(target: Target, camera: CameraIntrinsics, n_views: int, noise
     def attempt(T_ct: np.ndarray, min_height_m: float | None) -> SynthView | None:
         if min_height_m is not None and transform_points(T_base_camera @ T_ct, corners)[:, 2].min() < min_height_m:
             return None
-        q = solve_ik(twin, T_base_camera @ T_ct @ invert(T_flange_target), rng)
+        q = solve_flange_ik(fk, T_base_camera @ T_ct @ invert(T_flange_target), rng, tol=1e-7)
         if q is None:
             return None
         twin.set_joints(q)
@@ -300,7 +273,8 @@ def write_synthetic_dataset(out: str | Path, target_kind: str = "apriltag", n_vi
     """
     import yaml
 
-    from calibration.io import transform_dict, write_dataset_files
+    from calibration.io import write_dataset_files
+    from calibration.output import transform_dict
 
     out = Path(out)
     target = default_target(target_kind)
@@ -309,12 +283,14 @@ def write_synthetic_dataset(out: str | Path, target_kind: str = "apriltag", n_vi
     rows = []
     for i, v in enumerate(views):
         name = f"images/view_{i:02d}.png"
-        cv2.imwrite(str(out / name), v.image)
+        ok, png = cv2.imencode(".png", v.image)
+        assert ok
+        write_bytes_atomic(out / name, png.tobytes())
         rows.append({"image": name, "T_base_flange": None if joints_only else v.T_base_flange, "q": v.q})
     write_dataset_files(out, camera, target, rows)
     truth = {"T_base_camera": transform_dict(T_base_camera), "T_flange_target": transform_dict(T_flange_target),
              "seed": seed, "views": n_views, "noise_px": noise_px, "plan": plan, "target": target.to_dict(),
              "note": "true transforms of the rendered scene (T_base_camera: the compiled MuJoCo camera converted "
                      "to the OpenCV optical frame; T_flange_target: target body in the attachment_site frame)"}
-    (out / "truth.yaml").write_text(yaml.safe_dump(truth, sort_keys=False, default_flow_style=None))
+    write_text_atomic(out / "truth.yaml", yaml.safe_dump(truth, sort_keys=False, default_flow_style=None))
     return truth

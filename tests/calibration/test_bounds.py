@@ -5,6 +5,7 @@ import pytest
 
 from calibration.bounds import camera_error_samples, crlb_covariance
 from calibration.diagnostics import rotation_diversity
+from calibration.kinematics import solve_flange_ik
 from calibration.problem import ReprojectionProblem
 from calibration.simulate import DEFAULT_CAMERA, corner_views, planned_scenario, random_scenario
 from calibration.solver import FitOptions, fit
@@ -61,7 +62,7 @@ def test_the_pose_noise_fit_is_efficient():
 
 @pytest.fixture(scope="module")
 def fk():
-    from calibration.kinematics import ForwardKinematics
+    from zarm_envs.twin import ForwardKinematics
 
     return ForwardKinematics()
 
@@ -69,12 +70,12 @@ def fk():
 @pytest.mark.parametrize("target", [TAG, BOARD], ids=["tag", "board"])
 def test_view_plan_is_reachable_visible_and_diverse(fk, target):
     rng = np.random.default_rng(7)
-    sc = planned_scenario(rng, target, reachable=lambda T: fk.solve_ik(T, tries=4) is not None)
+    sc = planned_scenario(rng, target, reachable=lambda T: solve_flange_ik(fk, T, tries=4) is not None)
     assert sc.T_base_flange.shape == (15, 4, 4)
     P = target.object_points(np.arange(target.max_corners))
     depths = []
     for T_bf in sc.T_base_flange:
-        q = fk.solve_ik(T_bf, tries=4)
+        q = solve_flange_ik(fk, T_bf, tries=4)
         assert q is not None
         np.testing.assert_allclose(fk.T_base_flange(q), T_bf, atol=1e-5)
         assert transform_points(T_bf @ sc.T_flange_target, P)[:, 2].min() >= 0.02  # above the table

@@ -103,11 +103,12 @@ def test_missing_files_are_named(tmp_path):
 
 
 def test_fit_output_has_every_field_and_loads(tag_dir, tmp_path):
-    from calibration.io import write_calibration
+    from calibration.output import write_calibration
+    from zarm_envs.twin import CameraDescription
 
     folder, scenario = tag_dir
     result, content = calibrate(folder)
-    yaml_path, json_path = write_calibration(tmp_path / "out" / "calibration.yaml", content)
+    yaml_path, json_path, camera_path = write_calibration(tmp_path / "out" / "calibration.yaml", content)
     data = yaml.safe_load(yaml_path.read_text())
     assert data == json.loads(json_path.read_text())
     for key in ("T_base_camera", "T_flange_target"):
@@ -123,6 +124,10 @@ def test_fit_output_has_every_field_and_loads(tag_dir, tmp_path):
     assert set(data["mujoco_camera"]) >= {"pos", "quat_wxyz", "xyaxes", "resolution", "focalpixel",
                                           "principalpixel", "sensorsize"}
     calib = calibration.load(yaml_path)
+    assert camera_path == tmp_path / "out" / "twin_camera.json"
+    assert CameraDescription.load(camera_path) == calib.camera_description()  # the twin's camera file
+    assert CameraDescription.from_dict({k: data["mujoco_camera"][k] for k in json.loads(camera_path.read_text())
+                                        if k not in ("format", "note")}) == calib.camera_description()
     assert np.allclose(calib.T_base_camera, result.T_base_camera)
     assert np.allclose(calibration.load(json_path).T_base_camera, result.T_base_camera)
     assert transform_error(calib.T_base_camera, scenario.T_base_camera)[0] < 5e-3
@@ -131,11 +136,11 @@ def test_fit_output_has_every_field_and_loads(tag_dir, tmp_path):
 
 def test_joint_columns_go_through_the_twin_forward_kinematics(tmp_path):
     from calibration.io import write_dataset_files
-    from calibration.kinematics import ForwardKinematics
     from calibration.simulate import DEFAULT_CAMERA
+    from zarm_envs.twin import HOME, ForwardKinematics
 
     fk = ForwardKinematics()
-    q_home = np.array([0.0, -1.5708, 1.5708, -1.5708, -1.5708, 0.0])
+    q_home = HOME
     T_home = fk.T_base_flange(q_home)
     # the reference: home puts the flange at about (-0.342, -0.102, 0.320) m, tool z pointing down
     assert np.allclose(T_home[:3, 3], [-0.342, -0.102, 0.320], atol=2e-3)

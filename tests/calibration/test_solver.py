@@ -8,7 +8,8 @@ from calibration.closed_form import ALL_METHODS, closed_form
 from calibration.errors import DegenerateDataError
 from calibration.simulate import DEFAULT_CAMERA, corner_views, random_scenario
 from calibration.solver import FitOptions, View, fit, solve_pnp
-from calibration.transforms import make_T, rotvec_to_matrix, transform_error
+from calibration.transforms import make_T, transform_error
+from zarm_envs.rotations import rotvec_to_matrix
 
 from .conftest import BOARD, TAG
 
