@@ -6,7 +6,6 @@
 from __future__ import annotations
 
 import argparse
-import os
 import sys
 from pathlib import Path
 
@@ -14,41 +13,31 @@ import gymnasium as gym
 import numpy as np
 
 import zarm_envs
+from zarm_envs.atomic_write import atomic_path
+from zarm_envs.episode import run_episode
 from zarm_envs.scripted import policy_for
 
 
 def rollout_frames(env_id: str, seed: int, n_frames: int, size: int, camera: str) -> tuple[list[np.ndarray], float]:
     """Frames at evenly spaced steps of one scripted episode, and whether it succeeded."""
     env = gym.make(env_id, render_mode="rgb_array", width=size, height=size, camera_name=camera)
-    policy = policy_for(env_id)
-    obs, _ = env.reset(seed=seed)
     keep = set(np.linspace(0, zarm_envs.MAX_EPISODE_STEPS, n_frames).astype(int).tolist())
-    frames, success, t = [], 0.0, 0
-    if 0 in keep:
-        frames.append(env.render())
-    while True:
-        obs, _, terminated, truncated, info = env.step(policy(obs))
-        t += 1
-        success = float(info["is_success"])
-        if t in keep:
-            frames.append(env.render())
-        if terminated or truncated:
-            break
+    episode = run_episode(env, policy_for(env_id), seed, render_at=keep)
     env.close()
-    return frames, success
+    return episode.frames, episode.success
 
 
-def write_png_atomically(image: np.ndarray, path: Path) -> None:
-    """Write an RGB image as PNG through a temporary file, so a crash never leaves half a file."""
+def write_png(image: np.ndarray, path: Path) -> None:
+    """Write an RGB image as PNG atomically (a crash never leaves half a file)."""
     from PIL import Image
 
     path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(f".{path.name}.tmp")
-    Image.fromarray(image).save(tmp, format="PNG")
-    os.replace(tmp, path)
+    with atomic_path(path) as tmp:
+        Image.fromarray(image).save(tmp, format="PNG")
 
 
 def main(argv: list[str] | None = None) -> int:
+    """Entry point of ``zarm-demo``; returns the exit status."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out", type=Path, default=Path("out/demo.png"), help="PNG file to write")
     parser.add_argument("--seed", type=int, default=0, help="reset seed of every episode")
@@ -66,7 +55,7 @@ def main(argv: list[str] | None = None) -> int:
         frames, success = rollout_frames(env_id, args.seed, args.frames, args.size, args.camera)
         print(f"{env_id}: scripted episode with seed {args.seed}: {'success' if success else 'failure'}")
         rows.append(np.concatenate(frames, axis=1))
-    write_png_atomically(np.concatenate(rows, axis=0), args.out)
+    write_png(np.concatenate(rows, axis=0), args.out)
     print(f"wrote {args.out} ({len(rows)} envs x {args.frames} frames)")
     return 0
 

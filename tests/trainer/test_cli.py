@@ -158,7 +158,8 @@ def test_a_fresh_run_never_replaces_an_existing_checkpoint(tmp_path):
 def test_env_kwargs_reach_the_envs_are_stored_and_are_fixed_on_resume_but_zarm_eval_may_override_them(tmp_path):
     from zarm_envs.trainer.cli import parse_keyword
     from zarm_envs.trainer.evaluate import evaluate_checkpoint
-    from zarm_envs.trainer.loop import build_run, config_for_resume, train
+    from zarm_envs.trainer.loop import train
+    from zarm_envs.trainer.run_state import build_run, config_for_resume
 
     assert parse_keyword("real_time=True") == ("real_time", True)
     assert parse_keyword("camera_name=side") == ("camera_name", "side")  # not a literal: kept as text

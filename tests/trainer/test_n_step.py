@@ -12,7 +12,7 @@ from zarm_envs.trainer.agents import make_agent
 from zarm_envs.trainer.config import TrainConfig
 from zarm_envs.trainer.errors import ReplayError
 from zarm_envs.trainer.loop import train
-from zarm_envs.trainer.replay import HerSampler
+from zarm_envs.trainer.hindsight import HindsightRelabeller
 
 GAMMA = 0.9
 
@@ -28,7 +28,7 @@ def hand_return(replay, ep: int, t: int, goal: np.ndarray, n: int) -> tuple[floa
 def test_n_step_rewards_next_state_and_discount_match_a_loop_over_the_episode(n):
     replay = filled_replay(3)
     idx = np.random.default_rng(0).integers(0, replay.n_transitions, size=3000)
-    b = HerSampler(replay, sparse_reward, "future", k=4, n_step=n, gamma=GAMMA).batch(idx, np.random.default_rng(1))
+    b = HindsightRelabeller(replay, sparse_reward, "future", k=4, n_step=n, gamma=GAMMA).batch(idx, np.random.default_rng(1))
     ep, t = np.divmod(idx, T)
     expected = np.array([hand_return(replay, e, s, g, n) for e, s, g in zip(ep, t, b.goal, strict=True)])
     np.testing.assert_allclose(b.reward, expected[:, 0], rtol=1e-6, atol=1e-6)
@@ -46,9 +46,9 @@ def test_n_step_rewards_next_state_and_discount_match_a_loop_over_the_episode(n)
 def test_one_step_is_the_plain_batch_draw_for_draw_and_n_step_draws_the_same_goals():
     replay = filled_replay(3)
     idx = np.random.default_rng(0).integers(0, replay.n_transitions, size=5000)
-    plain = HerSampler(replay, sparse_reward, "future", k=4).batch(idx, np.random.default_rng(1))
-    one = HerSampler(replay, sparse_reward, "future", k=4, n_step=1, gamma=GAMMA).batch(idx, np.random.default_rng(1))
-    three = HerSampler(replay, sparse_reward, "future", k=4, n_step=3, gamma=GAMMA).batch(idx, np.random.default_rng(1))
+    plain = HindsightRelabeller(replay, sparse_reward, "future", k=4).batch(idx, np.random.default_rng(1))
+    one = HindsightRelabeller(replay, sparse_reward, "future", k=4, n_step=1, gamma=GAMMA).batch(idx, np.random.default_rng(1))
+    three = HindsightRelabeller(replay, sparse_reward, "future", k=4, n_step=3, gamma=GAMMA).batch(idx, np.random.default_rng(1))
     assert plain.discount is None and one.discount is None
     for name in ("goal", "reward", "next_obs", "future_t"):
         np.testing.assert_array_equal(getattr(one, name), getattr(plain, name))
@@ -59,7 +59,7 @@ def test_one_step_is_the_plain_batch_draw_for_draw_and_n_step_draws_the_same_goa
 def test_a_next_goal_terminal_sample_keeps_its_one_step_target():
     replay = filled_replay(3)
     idx = np.random.default_rng(0).integers(0, replay.n_transitions, size=5000)
-    b = HerSampler(replay, sparse_reward, "future", k=4, next_goal_terminal=True, n_step=3,
+    b = HindsightRelabeller(replay, sparse_reward, "future", k=4, next_goal_terminal=True, n_step=3,
                    gamma=GAMMA).batch(idx, np.random.default_rng(1))
     terminal = b.terminal > 0
     t = idx % T
@@ -72,7 +72,7 @@ def test_a_next_goal_terminal_sample_keeps_its_one_step_target():
 @pytest.mark.parametrize("n_step", [0, -1, 2.5])
 def test_a_bad_n_step_is_refused_by_name(n_step):
     with pytest.raises(ReplayError, match="n_step"):
-        HerSampler(filled_replay(1), sparse_reward, n_step=n_step)
+        HindsightRelabeller(filled_replay(1), sparse_reward, n_step=n_step)
     if float(n_step).is_integer():
         with pytest.raises(Exception, match="n_step"):
             TrainConfig(n_step=int(n_step)).validate()

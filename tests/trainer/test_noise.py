@@ -7,7 +7,8 @@ from tests.trainer._small import small_config
 from zarm_envs.trainer.agents import make_agent
 from zarm_envs.trainer.config import TrainConfig
 from zarm_envs.trainer.errors import ConfigError
-from zarm_envs.trainer.loop import build_run, rollout
+from zarm_envs.trainer.agent_policy import collect_episode
+from zarm_envs.trainer.run_state import build_run
 from zarm_envs.trainer.noise import colored_gaussian
 
 
@@ -52,8 +53,8 @@ def test_red_noise_changes_the_episode_and_smooths_its_actions(tmp_path):
     """Same seeds and untrained policy; only noise_beta differs."""
     white = build_run(small_config(tmp_path))
     red = build_run(small_config(tmp_path, noise_beta=2.0))
-    a, _ = rollout(white, white.env, seed=3, explore=True)
-    b, _ = rollout(red, red.env, seed=3, explore=True)
+    a, _ = collect_episode(white, white.env, seed=3, explore=True)
+    b, _ = collect_episode(red, red.env, seed=3, explore=True)
     steps = np.diff(a["actions"], axis=0), np.diff(b["actions"], axis=0)
     assert not np.allclose(a["actions"], b["actions"])
     # the red episode's actions change less from step to step (same policy, same noise size)

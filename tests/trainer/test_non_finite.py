@@ -50,7 +50,7 @@ def test_a_diverged_critic_stops_with_a_clear_error_and_keeps_the_last_checkpoin
         return td_abs * np.nan, metrics
 
     monkeypatch.setattr(DDPG, "update", diverging_update)
-    from zarm_envs.trainer.loop import config_for_resume
+    from zarm_envs.trainer.run_state import config_for_resume
 
     cfg, payload = config_for_resume(tmp_path / "run", {"epochs": 2})
     with pytest.raises(TrainerError, match=r"critic diverged: non-finite TD error at update 401 \(epoch 2, cycle 1\)"):

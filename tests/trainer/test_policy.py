@@ -4,9 +4,11 @@ import numpy as np
 import pytest
 
 from zarm_envs.trainer import ConfigError, checkpoint
-from zarm_envs.trainer.envs import seed_for
-from zarm_envs.trainer.evaluate import EVAL_STREAM, evaluate_checkpoint
-from zarm_envs.trainer.loop import build_run, restore, rollout, train
+from zarm_envs.trainer.evaluate import evaluate_checkpoint
+from zarm_envs.trainer.goal_env import EVAL_STREAM, seed_for
+from zarm_envs.trainer.agent_policy import collect_episode
+from zarm_envs.trainer.loop import train
+from zarm_envs.trainer.run_state import build_run, restore
 from zarm_envs.trainer.policy import load_policy
 
 from ._small import small_config
@@ -39,7 +41,8 @@ def test_loaded_policy_acts_as_the_restored_run_and_evaluation_matches_the_train
     np.testing.assert_allclose(policy(batch)[1], action, atol=1e-6)
 
     success, n = evaluate_checkpoint(trained, episodes=4, seed=7)
-    by_trainer = [rollout(run, run.test_env, seed_for(7, EVAL_STREAM, i), explore=False)[1] for i in range(4)]
+    by_trainer = [collect_episode(run, run.test_env, seed_for(7, EVAL_STREAM, i), explore=False)[1]
+                  for i in range(4)]
     assert n == 4 and success == pytest.approx(np.mean(by_trainer))
 
 

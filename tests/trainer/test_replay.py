@@ -5,7 +5,8 @@ import pytest
 
 from zarm_envs.trainer.errors import ReplayError
 from zarm_envs.trainer.normalizer import Normalizer
-from zarm_envs.trainer.replay import EpisodeReplay, HerSampler
+from zarm_envs.trainer.episode_buffer import EpisodeBuffer
+from zarm_envs.trainer.hindsight import HindsightRelabeller
 
 T = 5
 
@@ -24,8 +25,8 @@ def episode(e: int):
     return {"obs": obs, "ag": ag, "g": g, "actions": actions}
 
 
-def filled_replay(n_episodes: int, capacity_episodes: int = 4) -> EpisodeReplay:
-    replay = EpisodeReplay(capacity_episodes * T, T, obs_dim=4, goal_dim=3, action_dim=2)
+def filled_replay(n_episodes: int, capacity_episodes: int = 4) -> EpisodeBuffer:
+    replay = EpisodeBuffer(capacity_episodes * T, T, obs_dim=4, goal_dim=3, action_dim=2)
     for e in range(n_episodes):
         replay.store_episode(**episode(e))
     return replay
@@ -33,7 +34,7 @@ def filled_replay(n_episodes: int, capacity_episodes: int = 4) -> EpisodeReplay:
 
 def test_future_goals_come_from_later_steps_of_the_same_episode_and_rewards_are_recomputed():
     replay = filled_replay(3)
-    sampler = HerSampler(replay, sparse_reward, "future", k=4)
+    sampler = HindsightRelabeller(replay, sparse_reward, "future", k=4)
     rng = np.random.default_rng(0)
     idx = rng.integers(0, replay.n_transitions, size=20000)
     b = sampler.batch(idx, rng)
@@ -59,7 +60,7 @@ def test_future_goals_come_from_later_steps_of_the_same_episode_and_rewards_are_
 @pytest.mark.parametrize("k, fraction", [(4, 0.8), (1, 0.5), (0, 0.0), (9, 0.9)])
 def test_k_sets_the_relabelled_fraction(k, fraction):
     replay = filled_replay(2)
-    sampler = HerSampler(replay, sparse_reward, "future", k=k)
+    sampler = HindsightRelabeller(replay, sparse_reward, "future", k=k)
     rng = np.random.default_rng(1)
     b = sampler.batch(rng.integers(0, replay.n_transitions, size=40000), rng)
     assert abs(b.relabelled.mean() - fraction) < 0.01
@@ -69,12 +70,12 @@ def test_final_and_episode_strategies():
     replay = filled_replay(2)
     rng = np.random.default_rng(2)
     idx = rng.integers(0, replay.n_transitions, size=5000)
-    final = HerSampler(replay, sparse_reward, "final", k=4).batch(idx, rng)
+    final = HindsightRelabeller(replay, sparse_reward, "final", k=4).batch(idx, rng)
     np.testing.assert_array_equal(final.goal[final.relabelled, 1], T)
-    whole = HerSampler(replay, sparse_reward, "episode", k=4).batch(idx, rng)
+    whole = HindsightRelabeller(replay, sparse_reward, "episode", k=4).batch(idx, rng)
     assert set(whole.goal[whole.relabelled, 1].astype(int).tolist()) == set(range(1, T + 1))
     with pytest.raises(ReplayError, match="unknown HER strategy 'past'"):
-        HerSampler(replay, sparse_reward, "past")
+        HindsightRelabeller(replay, sparse_reward, "past")
 
 
 def test_ring_buffer_wraps_around_and_keeps_the_newest_episodes():
@@ -84,7 +85,7 @@ def test_ring_buffer_wraps_around_and_keeps_the_newest_episodes():
     assert replay.next_slot == 7 % 3
     new = replay.store_episode(**episode(7))
     np.testing.assert_array_equal(new, np.arange(T, 2 * T))  # slot 1 overwritten
-    clone = EpisodeReplay(3 * T, T, 4, 3, 2)
+    clone = EpisodeBuffer(3 * T, T, 4, 3, 2)
     clone.load_state_dict(replay.state_dict())
     for name in ("obs", "ag", "g", "actions"):
         np.testing.assert_array_equal(getattr(clone, name), getattr(replay, name))

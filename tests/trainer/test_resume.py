@@ -7,7 +7,8 @@ import torch
 from tests.trainer._small import small_config
 from zarm_envs.trainer import checkpoint
 from zarm_envs.trainer.errors import CheckpointError, ConfigError
-from zarm_envs.trainer.loop import config_for_resume, train
+from zarm_envs.trainer.loop import train
+from zarm_envs.trainer.run_state import config_for_resume
 
 KEYS = ("epoch", "env_steps", "updates", "episodes", "test_success", "train_success", "buffer_transitions", "beta")
 
@@ -22,7 +23,7 @@ def test_stop_and_resume_equals_an_uninterrupted_run(tmp_path, replay):
     assert stopped.interrupted and not stopped.stopped_by_user and len(stopped.history) == 1
     payload = checkpoint.load(stopped.run_dir)
     assert (payload["progress"]["epoch"], payload["progress"]["cycle"]) == (1, 2)
-    assert payload["replay"]["n_episodes"] == 6  # the buffer is in the checkpoint
+    assert payload["replay"]["episodes"]["n_episodes"] == 6  # the buffer is in the checkpoint
     cfg, payload = config_for_resume(stopped.run_dir)
     resumed = train(cfg, resume_payload=payload)
 
@@ -33,9 +34,10 @@ def test_stop_and_resume_equals_an_uninterrupted_run(tmp_path, replay):
         assert a["losses/qf_loss"] == pytest.approx(b["losses/qf_loss"], rel=1e-6)
     final_a, final_b = checkpoint.load(straight.run_dir), checkpoint.load(resumed.run_dir)
     for name in ("obs", "ag", "g", "actions"):
-        np.testing.assert_array_equal(final_a["replay"][name], final_b["replay"][name])
+        np.testing.assert_array_equal(final_a["replay"]["episodes"][name], final_b["replay"]["episodes"][name])
     if replay != "her":
-        np.testing.assert_array_equal(final_a["prioritizer"]["values"], final_b["prioritizer"]["values"])
+        np.testing.assert_array_equal(final_a["replay"]["priorities"]["values"],
+                                      final_b["replay"]["priorities"]["values"])
     for key, tensor in final_a["agent"]["modules"]["actor"].items():
         torch.testing.assert_close(tensor, final_b["agent"]["modules"]["actor"][key], rtol=0, atol=0)
 
@@ -56,7 +58,7 @@ def test_one_epoch_per_call_equals_an_uninterrupted_run_beta_included(tmp_path):
 
 
 def test_ctrl_c_saves_at_the_end_of_the_cycle_and_says_it_was_the_user(tmp_path, monkeypatch):
-    """A driver looping over runs (benchmarks/trainer_curves.py) needs to tell Ctrl-C from its own limits."""
+    """A driver looping over runs (benchmarks/trainer/curves.py) needs to tell Ctrl-C from its own limits."""
     import signal
 
     from zarm_envs.trainer import loop

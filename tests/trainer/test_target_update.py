@@ -23,7 +23,7 @@ def test_targets_are_averaged_once_per_cycle_or_after_every_update(tmp_path, mon
 
 @pytest.mark.parametrize("algo", ["ddpg", "td3", "sac"])
 def test_polyak_average_is_the_documented_formula(tmp_path, algo):
-    from zarm_envs.trainer.loop import build_run
+    from zarm_envs.trainer.run_state import build_run
 
     run = build_run(small_config(tmp_path, algo=algo, polyak=0.9).validate())
     pairs = list(run.agent.target_pairs())

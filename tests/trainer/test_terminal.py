@@ -8,20 +8,20 @@ from tests.trainer._batch import ACTION_DIM, IN_DIM, random_update_batch
 from tests.trainer.test_replay import T, filled_replay, sparse_reward
 from zarm_envs.trainer.agents import make_agent
 from zarm_envs.trainer.config import TrainConfig
-from zarm_envs.trainer.replay import HerSampler
+from zarm_envs.trainer.hindsight import HindsightRelabeller
 
 
 def test_only_samples_relabelled_with_the_next_achieved_goal_are_terminal():
     replay = filled_replay(3)
     idx = np.random.default_rng(0).integers(0, replay.n_transitions, size=20000)
-    b = HerSampler(replay, sparse_reward, "future", k=4, next_goal_terminal=True).batch(idx, np.random.default_rng(1))
+    b = HindsightRelabeller(replay, sparse_reward, "future", k=4, next_goal_terminal=True).batch(idx, np.random.default_rng(1))
     t = idx % T
     expected = b.relabelled & (b.future_t == t + 1)
     np.testing.assert_array_equal(b.terminal, expected.astype(np.float32))
     assert 0.1 < expected.mean() < 0.5  # with T = 5 about 0.8 * mean(1 / (T - t)) = 0.37
     np.testing.assert_array_equal(b.reward[expected], 0.0)  # the goal is met: target = 0 exactly
     # the default (baselines) marks nothing and draws the same batch from the same random stream
-    plain = HerSampler(replay, sparse_reward, "future", k=4).batch(idx, np.random.default_rng(1))
+    plain = HindsightRelabeller(replay, sparse_reward, "future", k=4).batch(idx, np.random.default_rng(1))
     assert plain.terminal is None
     np.testing.assert_array_equal(plain.goal, b.goal)
 

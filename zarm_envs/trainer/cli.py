@@ -11,7 +11,8 @@ from pathlib import Path
 from typing import Any
 
 from zarm_envs.errors import ZArmEnvsError
-from zarm_envs.trainer.config import PRESETS, TrainConfig, field_docs, preset_values
+from zarm_envs.trainer.checkpoint import CHECKPOINT_NAME
+from zarm_envs.trainer.config import PRESETS, RESUME_OVERRIDABLE, TrainConfig, field_docs, preset_values
 from zarm_envs.trainer.errors import ConfigError, TrainerError
 
 
@@ -63,9 +64,8 @@ def _train_parser() -> argparse.ArgumentParser:
                         help=f"start a new run from a named group of settings ({', '.join(PRESETS)}); flags given "
                              f"beside it win (drlib: {_describe(PRESETS['drlib'])})")
     parser.add_argument("--resume", metavar="RUN_DIR_OR_CHECKPOINT", default=None,
-                        help="continue a run from its checkpoint (the stored config is used; only --epochs, "
-                             "--device, --torch-threads, --precision, --progress-bar, --tensorboard, --run-dir, "
-                             "--converge-success, --converge-window may be given)")
+                        help="continue a run from its checkpoint (the stored config is used; only "
+                             f"{', '.join('--' + name.replace('_', '-') for name in RESUME_OVERRIDABLE)} may be given)")
     parser.add_argument("--overwrite", action="store_true",
                         help="start a fresh run even if --run-dir already holds a checkpoint (it is replaced at "
                              "the first epoch; the old tb/ event files are removed at the start)")
@@ -83,7 +83,8 @@ def train_main(argv: list[str] | None = None) -> int:
         args["hidden"] = tuple(args["hidden"])
     if "env_kwargs" in args:
         args["env_kwargs"] = dict(args["env_kwargs"])
-    from zarm_envs.trainer.loop import config_for_resume, convergence_line, train
+    from zarm_envs.trainer.loop import convergence_line, train
+    from zarm_envs.trainer.run_state import config_for_resume
 
     try:
         if resume is not None and preset is not None:
@@ -98,7 +99,7 @@ def train_main(argv: list[str] | None = None) -> int:
             cfg, payload = TrainConfig(**args).validate(), None
             if not cfg.run_dir:
                 cfg.run_dir = cfg.default_run_dir()
-            existing = Path(cfg.run_dir) / "checkpoint.pt"  # checkpoint.CHECKPOINT_NAME (that module imports torch)
+            existing = Path(cfg.run_dir) / CHECKPOINT_NAME
             if existing.exists() and not overwrite:
                 raise TrainerError(f"run folder {cfg.run_dir} already holds a checkpoint ({existing}); pass "
                                    f"--resume {cfg.run_dir} to continue it or --overwrite to start over")

@@ -20,6 +20,10 @@ PRECISIONS = ("fp32", "bf16")
 TARGET_UPDATES = ("cycle", "update")
 INITS = ("torch", "glorot")
 
+RESUME_OVERRIDABLE = ("epochs", "device", "torch_threads", "precision", "progress_bar", "tensorboard", "run_dir",
+                      "converge_success", "converge_window")
+"""The fields `zarm-train --resume` may change; every other one is the checkpoint's own."""
+
 PRESETS: dict[str, dict[str, Any]] = {
     "drlib": {
         "her_next_goal_terminal": True,

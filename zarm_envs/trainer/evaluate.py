@@ -2,18 +2,16 @@
 
 from __future__ import annotations
 
-import os
 from pathlib import Path
 from typing import Any
 
-import gymnasium as gym
 import numpy as np
 
-from zarm_envs.trainer.envs import make_env, seed_for
+from zarm_envs.atomic_write import atomic_path
+from zarm_envs.episode import run_episode
 from zarm_envs.trainer.errors import ConfigError
+from zarm_envs.trainer.goal_env import EVAL_STREAM, make_env, seed_for
 from zarm_envs.trainer.policy import Policy, load_policy
-
-EVAL_STREAM = 2
 
 
 def evaluate_checkpoint(path: str | Path, episodes: int = 50, seed: int = 12345, gif: str | None = None,
@@ -41,26 +39,18 @@ def evaluate_checkpoint(path: str | Path, episodes: int = 50, seed: int = 12345,
     policy = load_policy(path, device)
     kwargs = {**policy.env_kwargs, **(env_kwargs or {})}
     env = make_env(policy.env_id, **kwargs)
-    successes = [run_episode(policy, env, seed_for(seed, EVAL_STREAM, i))[0] for i in range(episodes)]
+    horizon = policy.spec.horizon
+    successes = [run_episode(env, policy, seed_for(seed, EVAL_STREAM, i), max_steps=horizon).success
+                 for i in range(episodes)]
     env.close()
     if gif:
         _write_gif(policy, kwargs, gif, gif_episodes, seed, camera)
     return float(np.mean(successes)), episodes
 
 
-def run_episode(policy: Policy, env: gym.Env, seed: int, render: bool = False) -> tuple[float, list[np.ndarray]]:
-    """One deterministic episode of the policy's horizon; its final ``is_success`` and, if asked, its frames."""
-    obs, info = env.reset(seed=seed)
-    frames = [env.render()] if render else []
-    for _ in range(policy.spec.horizon):
-        obs, _, _, _, info = env.step(policy(obs))
-        if render:
-            frames.append(env.render())
-    return float(info.get("is_success", 0.0)), frames
-
-
 def _write_gif(policy: Policy, env_kwargs: dict[str, Any], path: str, n: int, seed: int,
                camera: str | None) -> None:
+    """The first ``n`` evaluation episodes, every step rendered, as one GIF at ``path``."""
     try:
         from PIL import Image
     except ImportError as exc:
@@ -69,11 +59,13 @@ def _write_gif(policy: Policy, env_kwargs: dict[str, Any], path: str, n: int, se
     if camera:
         kwargs["camera_name"] = camera
     env = make_env(policy.env_id, **kwargs)
-    frames = [frame for i in range(n) for frame in run_episode(policy, env, seed_for(seed, EVAL_STREAM, i), True)[1]]
+    every_step = range(policy.spec.horizon + 1)
+    frames = [frame for i in range(n)
+              for frame in run_episode(env, policy, seed_for(seed, EVAL_STREAM, i), max_steps=policy.spec.horizon,
+                                       render_at=every_step).frames]
     env.close()
     images = [Image.fromarray(f) for f in frames]
     target = Path(path)
     target.parent.mkdir(parents=True, exist_ok=True)
-    tmp = target.with_name(target.name + ".tmp")
-    images[0].save(tmp, format="GIF", save_all=True, append_images=images[1:], duration=40, loop=0)
-    os.replace(tmp, target)  # a crash leaves no half-written GIF
+    with atomic_path(target) as tmp:  # a crash leaves no half-written GIF
+        images[0].save(tmp, format="GIF", save_all=True, append_images=images[1:], duration=40, loop=0)

@@ -65,6 +65,10 @@ class DeterministicActor(nn.Module):
     def forward(self, x: torch.Tensor) -> torch.Tensor:
         return self.max_action * torch.tanh(self.net(x))
 
+    def deterministic_action(self, x: torch.Tensor) -> torch.Tensor:
+        """The action without exploration (the same as ``forward``)."""
+        return self.forward(x)
+
 
 class Critic(nn.Module):
     """Q(x, a / max_action)."""
@@ -105,3 +109,7 @@ class GaussianActor(nn.Module):
         if self.log_scale:  # the density of max_action * tanh(u)
             log_prob = log_prob - self.log_scale
         return self.max_action * torch.tanh(u), log_prob
+
+    def deterministic_action(self, x: torch.Tensor) -> torch.Tensor:
+        """The squashed mean: the action without exploration."""
+        return self.forward(x, deterministic=True)[0]

@@ -1,6 +1,7 @@
 """A trained policy on its own: load a checkpoint's actor and normalisers, map observations to actions.
 
-This is what a deployment needs (twin or real arm): no replay buffer, no optimiser state, no training env.
+This is what a deployment needs (twin or real arm): no replay buffer, no optimiser, no training loop; only the
+actor network, the input normalisers and the env's sizes.
 
     policy = load_policy("runs/zarm-reach")
     env = gymnasium.make(policy.env_id, **policy.env_kwargs)
@@ -17,14 +18,18 @@ from typing import Any
 import numpy as np
 import torch
 
-from zarm_envs.trainer import checkpoint
-from zarm_envs.trainer.agents import Agent, make_agent
-from zarm_envs.trainer.config import config_from_dict
-from zarm_envs.trainer.envs import EnvSpec, describe, make_env
-from zarm_envs.trainer.errors import ConfigError
-from zarm_envs.trainer.loop import Inputs
+from torch import nn
 
-_UNUSED_RNG = np.random.default_rng(0)  # deterministic acting draws nothing from it
+from zarm_envs.trainer import checkpoint
+from zarm_envs.trainer.config import config_from_dict
+from zarm_envs.trainer.errors import ConfigError
+from zarm_envs.trainer.goal_env import EnvSpec, describe, make_env
+from zarm_envs.trainer.networks import DeterministicActor, GaussianActor
+from zarm_envs.trainer.normalizer import InputNormalizer
+
+ACTORS: dict[str, type[DeterministicActor] | type[GaussianActor]] = {
+    "ddpg": DeterministicActor, "td3": DeterministicActor, "sac": GaussianActor}
+"""The actor network each algorithm trains (stored as ``agent/modules/actor`` in a checkpoint)."""
 
 
 @dataclass
@@ -35,8 +40,9 @@ class Policy:
     the action has the matching shape, float32, inside the env's action box.
     """
 
-    agent: Agent
-    inputs: Inputs
+    actor: nn.Module
+    """A `DeterministicActor` or `GaussianActor` (its ``deterministic_action`` is used)."""
+    inputs: InputNormalizer
     spec: EnvSpec
     env_id: str
     env_kwargs: dict[str, Any] = field(default_factory=dict)
@@ -53,8 +59,11 @@ class Policy:
         if o.shape[:-1] != g.shape[:-1]:
             raise ConfigError(f"observation batch {o.shape} and desired_goal batch {g.shape} differ in length")
         single = o.ndim == 1
-        action = self.agent.act(self.inputs(np.atleast_2d(o), np.atleast_2d(g)), False, _UNUSED_RNG)
-        action = action.astype(np.float32)
+        x = self.inputs(np.atleast_2d(o), np.atleast_2d(g))
+        device = next(self.actor.parameters()).device
+        with torch.no_grad():
+            action = self.actor.deterministic_action(torch.as_tensor(x, dtype=torch.float32, device=device))
+        action = action.cpu().numpy().astype(np.float32)
         return action[0] if single else action
 
     @staticmethod
@@ -85,14 +94,15 @@ def load_policy(path: str | Path, device: str = "cpu") -> Policy:
         spec = describe(env)
     finally:
         env.close()
-    agent = make_agent(spec.obs_dim + spec.goal_dim, spec.action_dim, spec.max_action, cfg)
-    inputs = Inputs(spec, cfg)
+    actor = ACTORS[cfg.algo](spec.obs_dim + spec.goal_dim, spec.action_dim, cfg.hidden, spec.max_action, cfg.init)
+    inputs = InputNormalizer(spec.obs_dim, spec.goal_dim, cfg.clip_obs, cfg.norm_eps, cfg.norm_clip)
     try:
-        agent.load_state_dict(payload["agent"])
+        actor.load_state_dict(payload["agent"]["modules"]["actor"])
+        actor.to(torch.device(device)).eval()
         inputs.load_state_dict(payload["inputs"])
     except (RuntimeError, ValueError) as exc:
         raise ConfigError(f"the checkpoint {str(path)!r} does not fit env {cfg.env!r} with {cfg.env_kwargs}: "
                           f"{exc}") from exc
     epoch = int(payload["progress"]["epoch"])
-    return Policy(agent, inputs, spec, cfg.env, dict(cfg.env_kwargs), epoch,
+    return Policy(actor, inputs, spec, cfg.env, dict(cfg.env_kwargs), epoch,
                   f"{cfg.algo} {cfg.replay} s{cfg.seed}, epoch {epoch}")

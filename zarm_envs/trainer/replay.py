@@ -1,198 +1,90 @@
-"""Episode ring buffer of goal-env dict observations, and HER relabelling at sampling time.
+"""The replay: one object that stores episodes, samples relabelled prioritized batches and takes priorities.
 
-Storage is by whole episodes of fixed length T: ``obs`` and ``ag`` hold T + 1 entries (the last one is the
-observation after the final step), ``g`` and ``actions`` hold T. Transition (slot e, step t) has the flat
-index ``e * T + t``; the prioritizers work on these indices. Time-limit ends are never terminal, so no ``done``
-is stored at all: every transition bootstraps, except, when asked for (DRLib's variant), a relabelled one whose
-goal is the very next achieved goal, which a batch then marks ``terminal``.
+Inside it, three parts share one flat transition index ``slot * T + t``: the episode ring buffer
+(`EpisodeBuffer`), HER relabelling at sampling time (`HindsightRelabeller`) and the priorities
+(`Prioritizer`: uniform for HER, rank-based or proportional for PHER). The training loop only sees episodes
+going in, batches coming out and |TD errors| going back.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable
-from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
+from zarm_envs.trainer.episode_buffer import EpisodeBuffer
 from zarm_envs.trainer.errors import ReplayError
-
-RewardFn = Callable[[np.ndarray, np.ndarray], np.ndarray]
-
-
-@dataclass
-class Batch:
-    """One sampled, relabelled mini-batch (raw, un-normalised values)."""
-
-    obs: np.ndarray
-    next_obs: np.ndarray
-    goal: np.ndarray
-    action: np.ndarray
-    reward: np.ndarray
-    indices: np.ndarray
-    """Flat transition indices the batch came from (for priority write-back)."""
-    relabelled: np.ndarray
-    """True where the goal was replaced by an achieved goal."""
-    future_t: np.ndarray
-    """Index into the episode's achieved goals that supplied the goal (-1 where not relabelled)."""
-    terminal: np.ndarray | None = None
-    """1.0 where the target must not bootstrap (see ``HerSampler``'s next_goal_terminal), else 0.0; None when
-    no row is ever terminal."""
-    discount: np.ndarray | None = None
-    """Per-row discount of the bootstrap value, gamma^m for an m-step return (``HerSampler``'s n_step); None for
-    one-step batches, whose discount is gamma."""
+from zarm_envs.trainer.hindsight import Batch, HindsightRelabeller
+from zarm_envs.trainer.prioritized import Prioritizer
 
 
-class EpisodeReplay:
-    """Ring buffer of fixed-length episodes.
+class HindsightReplay:
+    """Episodes in, relabelled prioritized batches out, priorities back.
 
     Args:
-        capacity: Capacity in transitions; rounded down to whole episodes (at least one).
-        horizon: Episode length T.
-        obs_dim: Size of ``observation``.
-        goal_dim: Size of ``achieved_goal`` / ``desired_goal``.
-        action_dim: Size of the action.
+        episodes: The episode ring buffer.
+        relabeller: HER relabelling over ``episodes``.
+        prioritizer: Priorities over ``episodes``' flat transition indices (capacity ``episodes.capacity``).
     """
 
-    def __init__(self, capacity: int, horizon: int, obs_dim: int, goal_dim: int, action_dim: int) -> None:
-        if horizon < 1:
-            raise ReplayError(f"episode length must be >= 1, got {horizon}")
-        self.horizon = int(horizon)
-        self.n_slots = max(1, int(capacity) // self.horizon)
-        self.capacity = self.n_slots * self.horizon
-        T, E = self.horizon, self.n_slots
-        self.obs = np.zeros((E, T + 1, obs_dim), dtype=np.float32)
-        self.ag = np.zeros((E, T + 1, goal_dim), dtype=np.float32)
-        self.g = np.zeros((E, T, goal_dim), dtype=np.float32)
-        self.actions = np.zeros((E, T, action_dim), dtype=np.float32)
-        self.next_slot = 0
-        self.n_episodes = 0
-        """Filled slots (<= n_slots)."""
-        self.episodes_added = 0
+    def __init__(self, episodes: EpisodeBuffer, relabeller: HindsightRelabeller, prioritizer: Prioritizer) -> None:
+        if relabeller.episodes is not episodes or prioritizer.capacity != episodes.capacity:
+            raise ReplayError("the relabeller and the prioritizer must work on the replay's own episode buffer")
+        self.episodes = episodes
+        self.relabeller = relabeller
+        self.prioritizer = prioritizer
 
-    def store_episode(self, obs: np.ndarray, ag: np.ndarray, g: np.ndarray, actions: np.ndarray) -> np.ndarray:
-        """Write one episode into the next slot (overwriting the oldest when full).
+    def add_episode(self, obs: np.ndarray, ag: np.ndarray, g: np.ndarray, actions: np.ndarray,
+                    rng: np.random.Generator) -> Batch:
+        """Store one episode (overwriting the oldest when full) with the maximum priority.
 
         Args:
             obs: (T + 1, obs_dim) observations.
             ag: (T + 1, goal_dim) achieved goals.
             g: (T, goal_dim) desired goals.
             actions: (T, action_dim) actions.
+            rng: Source of the relabelling draws.
 
         Returns:
-            The T flat transition indices written.
+            The episode's T transitions, relabelled as a training batch would be: the normaliser's statistics
+            are taken over these, so they include relabelled goals.
         """
-        T = self.horizon
-        expected = {"obs": (T + 1, self.obs.shape[2]), "ag": (T + 1, self.ag.shape[2]),
-                    "g": (T, self.g.shape[2]), "actions": (T, self.actions.shape[2])}
-        for name, value in (("obs", obs), ("ag", ag), ("g", g), ("actions", actions)):
-            if np.shape(value) != expected[name]:
-                raise ReplayError(f"episode {name} has shape {np.shape(value)}, expected {expected[name]}")
-        slot = self.next_slot
-        self.obs[slot], self.ag[slot], self.g[slot], self.actions[slot] = obs, ag, g, actions
-        self.next_slot = (slot + 1) % self.n_slots
-        self.n_episodes = min(self.n_episodes + 1, self.n_slots)
-        self.episodes_added += 1
-        return slot * T + np.arange(T, dtype=np.int64)
+        new = self.episodes.store_episode(obs, ag, g, actions)
+        self.prioritizer.add(new)
+        return self.relabeller.batch(new, rng)
+
+    def sample(self, batch_size: int, rng: np.random.Generator) -> Batch:
+        """Draw ``batch_size`` transitions by priority, relabel them, attach their importance-sampling weights."""
+        indices, weights = self.prioritizer.sample(batch_size, rng)
+        batch = self.relabeller.batch(indices, rng)
+        batch.weight = weights
+        return batch
+
+    def update_priorities(self, indices: np.ndarray, td_abs: np.ndarray) -> None:
+        """Write back the |TD error| of the transitions ``indices`` trained on (no-op for uniform HER)."""
+        self.prioritizer.update(indices, td_abs)
+
+    @property
+    def beta(self) -> float:
+        """Exponent of the importance-sampling weights (annealed by the loop)."""
+        return self.prioritizer.beta
+
+    @beta.setter
+    def beta(self, value: float) -> None:
+        self.prioritizer.beta = float(value)
 
     @property
     def n_transitions(self) -> int:
-        """Filled transitions."""
-        return self.n_episodes * self.horizon
+        """Stored transitions."""
+        return self.episodes.n_transitions
 
     def state_dict(self) -> dict[str, Any]:
-        """The filled part of the buffer and the ring position."""
-        n = self.n_episodes
-        return {"obs": self.obs[:n].copy(), "ag": self.ag[:n].copy(), "g": self.g[:n].copy(),
-                "actions": self.actions[:n].copy(), "next_slot": self.next_slot, "n_episodes": n,
-                "episodes_added": self.episodes_added}
+        """The stored episodes, the priorities and beta."""
+        return {"episodes": self.episodes.state_dict(), "priorities": self.prioritizer.state_dict(),
+                "beta": self.prioritizer.beta}
 
     def load_state_dict(self, state: dict[str, Any]) -> None:
-        """Restore from ``state_dict()`` (the capacity must be at least the stored episodes)."""
-        n = int(state["n_episodes"])
-        if n > self.n_slots:
-            raise ReplayError(f"checkpoint holds {n} episodes but this buffer has {self.n_slots} slots")
-        self.obs[:n], self.ag[:n], self.g[:n], self.actions[:n] = (
-            state["obs"], state["ag"], state["g"], state["actions"])
-        self.next_slot = int(state["next_slot"])
-        self.n_episodes = n
-        self.episodes_added = int(state["episodes_added"])
-
-
-class HerSampler:
-    """Builds relabelled batches from chosen transitions.
-
-    Args:
-        replay: The episode buffer.
-        reward_fn: Batched ``compute_reward(achieved_goal, desired_goal)`` of the env.
-        strategy: ``future`` (goal = achieved goal at a step in t+1..T, the next one included), ``final``
-            (step T) or ``episode`` (any step in 1..T).
-        k: Relabel ratio; a sample is relabelled with probability ``1 - 1 / (1 + k)``.
-        next_goal_terminal: Mark a sample terminal when its goal was relabelled to the achieved goal of the very
-            next step (``future_t == t + 1``, reward 0), so its target is the reward alone, as DRLib's HER does.
-            Off (the default, as baselines), every sample bootstraps.
-        n_step: Rewards per target: a sample at step t gets the discounted sum of the m = min(n_step, T - t)
-            rewards r_t..r_{t+m-1} for its goal, ``next_obs`` = s_{t+m} and ``discount`` = gamma^m (a terminal
-            sample keeps m = 1). 1 (the default) gives one-step batches.
-        gamma: Discount used to sum an n-step return (only read when n_step > 1).
-    """
-
-    def __init__(self, replay: EpisodeReplay, reward_fn: RewardFn, strategy: str = "future", k: float = 4.0,
-                 next_goal_terminal: bool = False, n_step: int = 1, gamma: float = 0.98) -> None:
-        if strategy not in ("future", "final", "episode"):
-            raise ReplayError(f"unknown HER strategy {strategy!r}; choose one of future, final, episode")
-        if k < 0:
-            raise ReplayError(f"HER k must be >= 0, got {k}")
-        if int(n_step) != n_step or n_step < 1:
-            raise ReplayError(f"n_step must be an integer >= 1, got {n_step}")
-        self.n_step = int(n_step)
-        self.gamma = float(gamma)
-        self.replay = replay
-        self.reward_fn = reward_fn
-        self.strategy = strategy
-        self.relabel_prob = 1.0 - 1.0 / (1.0 + k)
-        self.next_goal_terminal = bool(next_goal_terminal)
-
-    def goal_steps(self, t: np.ndarray, rng: np.random.Generator) -> np.ndarray:
-        """For transitions at steps ``t``, the step in [1, T] whose achieved goal becomes the new goal."""
-        T = self.replay.horizon
-        if self.strategy == "future":
-            # ag[t + 1] is the goal achieved by this very transition: including it gives every batch some
-            # reward-0 samples, which is what lets the critic learn from the start.
-            return rng.integers(t + 1, T + 1)
-        if self.strategy == "final":
-            return np.full_like(t, T)
-        return rng.integers(1, T + 1, size=t.shape)
-
-    def batch(self, indices: np.ndarray, rng: np.random.Generator) -> Batch:
-        """Relabel and assemble the transitions ``indices`` (flat); rewards recomputed in one batched call."""
-        indices = np.asarray(indices, dtype=np.int64)
-        rp = self.replay
-        ep, t = np.divmod(indices, rp.horizon)
-        goal = rp.g[ep, t].copy()
-        relabel = rng.random(indices.shape) < self.relabel_prob
-        future_t = np.where(relabel, self.goal_steps(t, rng), -1)
-        goal[relabel] = rp.ag[ep[relabel], future_t[relabel]]
-        terminal = (future_t == t + 1).astype(np.float32) if self.next_goal_terminal else None
-        if self.n_step == 1:
-            reward = np.asarray(self.reward_fn(rp.ag[ep, t + 1], goal), dtype=np.float32).reshape(-1)
-            return Batch(obs=rp.obs[ep, t], next_obs=rp.obs[ep, t + 1], goal=goal, action=rp.actions[ep, t],
-                         reward=reward, indices=indices, relabelled=relabel, future_t=future_t, terminal=terminal)
-        reward, m = self._n_step_returns(ep, t, goal, terminal)
-        return Batch(obs=rp.obs[ep, t], next_obs=rp.obs[ep, t + m], goal=goal, action=rp.actions[ep, t],
-                     reward=reward, indices=indices, relabelled=relabel, future_t=future_t, terminal=terminal,
-                     discount=(self.gamma ** m).astype(np.float32))
-
-    def _n_step_returns(self, ep: np.ndarray, t: np.ndarray, goal: np.ndarray,
-                        terminal: np.ndarray | None) -> tuple[np.ndarray, np.ndarray]:
-        """Discounted sums of the next m rewards for each row's goal (one batched reward call), and m."""
-        T, n = self.replay.horizon, self.n_step
-        m = np.minimum(n, T - t)
-        if terminal is not None:
-            m = np.where(terminal > 0, 1, m)
-        steps = np.arange(n)
-        ag_t = np.minimum(t[:, None] + 1 + steps, T)  # (B, n) achieved-goal index after each of the n steps
-        achieved = self.replay.ag[ep[:, None], ag_t].reshape(-1, goal.shape[1])
-        rewards = np.asarray(self.reward_fn(achieved, np.repeat(goal, n, axis=0)), dtype=np.float64).reshape(-1, n)
-        weights = np.where(steps < m[:, None], self.gamma ** steps, 0.0)
-        return (rewards * weights).sum(axis=1).astype(np.float32), m
+        """Restore from ``state_dict()``."""
+        self.episodes.load_state_dict(state["episodes"])
+        self.prioritizer.load_state_dict(state["priorities"])
+        self.prioritizer.beta = float(state["beta"])

@@ -3,13 +3,35 @@
 from __future__ import annotations
 
 from abc import ABC, abstractmethod
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 import torch
 from torch import nn
 
-from zarm_envs.trainer.config import TrainConfig
+
+
+@dataclass(frozen=True)
+class AgentParams:
+    """What every agent needs (each algorithm's params add their own fields)."""
+
+    hidden: tuple[int, ...]
+    """Hidden layer widths of every actor and critic MLP."""
+    init: str
+    """Initial weights of every MLP: torch or glorot (see `networks.mlp`)."""
+    lr_actor: float
+    """Adam learning rate of the actor."""
+    lr_critic: float
+    """Adam learning rate of the critic(s)."""
+    gamma: float
+    """Discount factor; targets are clipped to [-1/(1-gamma), 0]."""
+    polyak: float
+    """Target networks: theta_targ <- polyak * theta_targ + (1 - polyak) * theta."""
+    random_eps: float
+    """Probability of a uniform random action while exploring."""
+    device: str
+    """torch device of the networks."""
 
 
 class Agent(ABC):
@@ -19,17 +41,17 @@ class Agent(ABC):
         in_dim: Size of ``x``.
         action_dim: Size of the action.
         max_action: Bound of the (symmetric) action box.
-        cfg: The run's configuration.
+        params: The algorithm's parameters.
     """
 
-    def __init__(self, in_dim: int, action_dim: int, max_action: float, cfg: TrainConfig) -> None:
+    def __init__(self, in_dim: int, action_dim: int, max_action: float, params: AgentParams) -> None:
         self.in_dim = in_dim
         self.action_dim = action_dim
         self.max_action = float(max_action)
-        self.cfg = cfg
-        self.device = torch.device(cfg.device)
-        self.gamma = cfg.gamma
-        self.clip_return = 1.0 / (1.0 - cfg.gamma)
+        self.params = params
+        self.device = torch.device(params.device)
+        self.gamma = params.gamma
+        self.clip_return = 1.0 / (1.0 - params.gamma)
         self.n_updates = 0
 
     # --- what the loop calls -------------------------------------------------------------------------
@@ -57,8 +79,8 @@ class Agent(ABC):
             online.extend(net.parameters())
             target.extend(target_net.parameters())
         with torch.no_grad():
-            torch._foreach_mul_(target, self.cfg.polyak)
-            torch._foreach_add_(target, online, alpha=1.0 - self.cfg.polyak)
+            torch._foreach_mul_(target, self.params.polyak)
+            torch._foreach_add_(target, online, alpha=1.0 - self.params.polyak)
 
     # --- what subclasses declare --------------------------------------------------------------------
     @abstractmethod
@@ -91,16 +113,15 @@ class Agent(ABC):
         """float32 tensor on the agent's device."""
         return torch.as_tensor(x, dtype=torch.float32, device=self.device)
 
-    def exploration_noise(self, action: np.ndarray, rng: np.random.Generator,
-                          noise: np.ndarray | None = None) -> np.ndarray:
-        """Gaussian noise (``noise``, else fresh white draws), clipping, then uniform random actions with
-        probability random_eps."""
-        cfg = self.cfg
+    def gaussian_exploration(self, action: np.ndarray, noise_eps: float, rng: np.random.Generator,
+                             noise: np.ndarray | None = None) -> np.ndarray:
+        """Gaussian noise of standard deviation ``noise_eps * max_action`` (``noise``, else fresh white draws),
+        clipping, then uniform random actions with probability random_eps."""
         z = rng.standard_normal(action.shape) if noise is None else np.broadcast_to(noise, action.shape)
-        action = action + cfg.noise_eps * self.max_action * z
+        action = action + noise_eps * self.max_action * z
         action = np.clip(action, -self.max_action, self.max_action)
         random_actions = rng.uniform(-self.max_action, self.max_action, size=action.shape)
-        use_random = rng.random(action.shape[0]) < cfg.resolved_random_eps()
+        use_random = rng.random(action.shape[0]) < self.params.random_eps
         return np.where(use_random[:, None], random_actions, action)
 
     def state_dict(self) -> dict[str, Any]:

@@ -3,33 +3,46 @@
 from __future__ import annotations
 
 import copy
+from dataclasses import dataclass
 
 import numpy as np
 import torch
 from torch import nn
 
-from zarm_envs.trainer.agents.base import Agent, adam, frozen
-from zarm_envs.trainer.config import TrainConfig
+from zarm_envs.trainer.agents.base import Agent, AgentParams, adam, frozen
 from zarm_envs.trainer.networks import Critic, DeterministicActor
+
+
+@dataclass(frozen=True)
+class DDPGParams(AgentParams):
+    """DDPG's parameters."""
+
+    action_l2: float
+    """Weight of the L2 penalty on the actor's (normalised) actions."""
+    noise_eps: float
+    """Standard deviation of the Gaussian exploration noise, as a fraction of the action bound."""
 
 
 class DDPG(Agent):
     """Deterministic actor, one critic, target networks for both."""
 
-    def __init__(self, in_dim: int, action_dim: int, max_action: float, cfg: TrainConfig) -> None:
-        super().__init__(in_dim, action_dim, max_action, cfg)
-        self.actor = DeterministicActor(in_dim, action_dim, cfg.hidden, max_action, cfg.init).to(self.device)
-        self.critic = Critic(in_dim, action_dim, cfg.hidden, max_action, cfg.init).to(self.device)
+    params: DDPGParams
+
+    def __init__(self, in_dim: int, action_dim: int, max_action: float, params: DDPGParams) -> None:
+        super().__init__(in_dim, action_dim, max_action, params)
+        p = params
+        self.actor = DeterministicActor(in_dim, action_dim, p.hidden, max_action, p.init).to(self.device)
+        self.critic = Critic(in_dim, action_dim, p.hidden, max_action, p.init).to(self.device)
         self.actor_target = copy.deepcopy(self.actor)
         self.critic_target = copy.deepcopy(self.critic)
-        self.actor_opt = adam(self.actor.parameters(), lr=cfg.lr_actor)
-        self.critic_opt = adam(self.critic.parameters(), lr=cfg.lr_critic)
+        self.actor_opt = adam(self.actor.parameters(), lr=p.lr_actor)
+        self.critic_opt = adam(self.critic.parameters(), lr=p.lr_critic)
 
     def act(self, x: np.ndarray, explore: bool, rng: np.random.Generator,
             noise: np.ndarray | None = None) -> np.ndarray:
         with torch.no_grad():
             action = self.actor(self.tensor(x)).cpu().numpy().astype(np.float64)
-        return self.exploration_noise(action, rng, noise) if explore else action
+        return self.gaussian_exploration(action, self.params.noise_eps, rng, noise) if explore else action
 
     def update(self, x: torch.Tensor, action: torch.Tensor, reward: torch.Tensor, next_x: torch.Tensor,
                weight: torch.Tensor, terminal: torch.Tensor | None = None,
@@ -46,7 +59,7 @@ class DDPG(Agent):
         # Actor (unweighted): maximise Q(x, pi(x)) with an L2 penalty on the normalised action.
         pi = self.actor(x)
         with frozen(self.critic):
-            actor_loss = -self.critic(x, pi).mean() + self.cfg.action_l2 * (pi / self.max_action).pow(2).mean()
+            actor_loss = -self.critic(x, pi).mean() + self.params.action_l2 * (pi / self.max_action).pow(2).mean()
         self.actor_opt.zero_grad(set_to_none=True)
         actor_loss.backward()
         self.actor_opt.step()

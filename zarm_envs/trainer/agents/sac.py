@@ -1,18 +1,26 @@
-"""SAC (Haarnoja et al. 2018) with a fixed entropy coefficient by default (tuned: sac_alpha <= 0)."""
+"""SAC (Haarnoja et al. 2018) with a fixed entropy coefficient by default (tuned: alpha <= 0)."""
 
 from __future__ import annotations
 
 import copy
 import math
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 import torch
 from torch import nn
 
-from zarm_envs.trainer.agents.base import Agent, adam, frozen
-from zarm_envs.trainer.config import TrainConfig
+from zarm_envs.trainer.agents.base import Agent, AgentParams, adam, frozen
 from zarm_envs.trainer.networks import Critic, GaussianActor
+
+
+@dataclass(frozen=True)
+class SACParams(AgentParams):
+    """SAC's parameters."""
+
+    alpha: float
+    """Entropy coefficient; a value <= 0 means tuned automatically towards entropy -dim(A)."""
 
 
 class SAC(Agent):
@@ -21,21 +29,24 @@ class SAC(Agent):
     Automatic entropy tuning often fails on Fetch tasks (see the reference), hence the fixed default.
     """
 
-    def __init__(self, in_dim: int, action_dim: int, max_action: float, cfg: TrainConfig) -> None:
-        super().__init__(in_dim, action_dim, max_action, cfg)
-        self.actor = GaussianActor(in_dim, action_dim, cfg.hidden, max_action, cfg.init).to(self.device)
-        self.critic1 = Critic(in_dim, action_dim, cfg.hidden, max_action, cfg.init).to(self.device)
-        self.critic2 = Critic(in_dim, action_dim, cfg.hidden, max_action, cfg.init).to(self.device)
+    params: SACParams
+
+    def __init__(self, in_dim: int, action_dim: int, max_action: float, params: SACParams) -> None:
+        super().__init__(in_dim, action_dim, max_action, params)
+        p = params
+        self.actor = GaussianActor(in_dim, action_dim, p.hidden, max_action, p.init).to(self.device)
+        self.critic1 = Critic(in_dim, action_dim, p.hidden, max_action, p.init).to(self.device)
+        self.critic2 = Critic(in_dim, action_dim, p.hidden, max_action, p.init).to(self.device)
         self.critic1_target = copy.deepcopy(self.critic1)
         self.critic2_target = copy.deepcopy(self.critic2)
-        self.actor_opt = adam(self.actor.parameters(), lr=cfg.lr_actor)
+        self.actor_opt = adam(self.actor.parameters(), lr=p.lr_actor)
         critic_params = list(self.critic1.parameters()) + list(self.critic2.parameters())
-        self.critic_opt = adam(critic_params, lr=cfg.lr_critic)
-        self.tune_alpha = cfg.sac_alpha <= 0
+        self.critic_opt = adam(critic_params, lr=p.lr_critic)
+        self.tune_alpha = p.alpha <= 0
         self.target_entropy = -float(action_dim)
-        start = 0.02 if self.tune_alpha else cfg.sac_alpha
+        start = 0.02 if self.tune_alpha else p.alpha
         self.log_alpha = torch.tensor(math.log(start), device=self.device, requires_grad=self.tune_alpha)
-        self.alpha_opt = adam([self.log_alpha], lr=cfg.lr_actor) if self.tune_alpha else None
+        self.alpha_opt = adam([self.log_alpha], lr=p.lr_actor) if self.tune_alpha else None
 
     @property
     def alpha(self) -> float:
@@ -48,8 +59,8 @@ class SAC(Agent):
         with torch.no_grad():
             action, _ = self.actor(self.tensor(x), deterministic=not explore)
         action = action.cpu().numpy().astype(np.float64)
-        if explore and self.cfg.resolved_random_eps() > 0:
-            use_random = rng.random(action.shape[0]) < self.cfg.resolved_random_eps()
+        if explore and self.params.random_eps > 0:
+            use_random = rng.random(action.shape[0]) < self.params.random_eps
             random_actions = rng.uniform(-self.max_action, self.max_action, size=action.shape)
             action = np.where(use_random[:, None], random_actions, action)
         return action

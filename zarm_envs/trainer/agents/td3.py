@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import copy
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -10,39 +11,54 @@ import torch
 from torch import nn
 
 from zarm_envs.trainer.agents.base import Agent, adam, frozen
-from zarm_envs.trainer.config import TrainConfig
+from zarm_envs.trainer.agents.ddpg import DDPGParams
 from zarm_envs.trainer.networks import Critic, DeterministicActor
+
+
+@dataclass(frozen=True)
+class TD3Params(DDPGParams):
+    """TD3's parameters: DDPG's and the three of its own."""
+
+    target_noise: float
+    """Standard deviation of the target-policy smoothing noise (a fraction of the action bound)."""
+    noise_clip: float
+    """Clip of the target-policy smoothing noise."""
+    policy_delay: int
+    """One actor update every this many critic updates."""
 
 
 class TD3(Agent):
     """Deterministic actor, two critics; the priority is |y - Q1| of the sample trained on."""
 
-    def __init__(self, in_dim: int, action_dim: int, max_action: float, cfg: TrainConfig) -> None:
-        super().__init__(in_dim, action_dim, max_action, cfg)
-        self.actor = DeterministicActor(in_dim, action_dim, cfg.hidden, max_action, cfg.init).to(self.device)
-        self.critic1 = Critic(in_dim, action_dim, cfg.hidden, max_action, cfg.init).to(self.device)
-        self.critic2 = Critic(in_dim, action_dim, cfg.hidden, max_action, cfg.init).to(self.device)
+    params: TD3Params
+
+    def __init__(self, in_dim: int, action_dim: int, max_action: float, params: TD3Params) -> None:
+        super().__init__(in_dim, action_dim, max_action, params)
+        p = params
+        self.actor = DeterministicActor(in_dim, action_dim, p.hidden, max_action, p.init).to(self.device)
+        self.critic1 = Critic(in_dim, action_dim, p.hidden, max_action, p.init).to(self.device)
+        self.critic2 = Critic(in_dim, action_dim, p.hidden, max_action, p.init).to(self.device)
         self.actor_target = copy.deepcopy(self.actor)
         self.critic1_target = copy.deepcopy(self.critic1)
         self.critic2_target = copy.deepcopy(self.critic2)
-        self.actor_opt = adam(self.actor.parameters(), lr=cfg.lr_actor)
+        self.actor_opt = adam(self.actor.parameters(), lr=p.lr_actor)
         critic_params = list(self.critic1.parameters()) + list(self.critic2.parameters())
-        self.critic_opt = adam(critic_params, lr=cfg.lr_critic)
+        self.critic_opt = adam(critic_params, lr=p.lr_critic)
         self._last_actor_loss = 0.0
 
     def act(self, x: np.ndarray, explore: bool, rng: np.random.Generator,
             noise: np.ndarray | None = None) -> np.ndarray:
         with torch.no_grad():
             action = self.actor(self.tensor(x)).cpu().numpy().astype(np.float64)
-        return self.exploration_noise(action, rng, noise) if explore else action
+        return self.gaussian_exploration(action, self.params.noise_eps, rng, noise) if explore else action
 
     def update(self, x: torch.Tensor, action: torch.Tensor, reward: torch.Tensor, next_x: torch.Tensor,
                weight: torch.Tensor, terminal: torch.Tensor | None = None,
                discount: torch.Tensor | None = None) -> tuple[np.ndarray, dict[str, float]]:
-        cfg = self.cfg
+        p = self.params
         # Critics: smoothed target action, y = clip(r + gamma min(Q1', Q2')), IS-weighted squared errors.
         with torch.no_grad():
-            noise = (torch.randn_like(action) * cfg.td3_target_noise).clamp(-cfg.td3_noise_clip, cfg.td3_noise_clip)
+            noise = (torch.randn_like(action) * p.target_noise).clamp(-p.noise_clip, p.noise_clip)
             next_action = (self.actor_target(next_x) + noise * self.max_action).clamp(-self.max_action, self.max_action)
             next_q = torch.min(self.critic1_target(next_x, next_action), self.critic2_target(next_x, next_action))
             y = self.td_target(reward, next_q, terminal, discount)
@@ -53,11 +69,11 @@ class TD3(Agent):
         critic_loss.backward()
         self.critic_opt.step()
 
-        # Actor (unweighted), every td3_policy_delay critic steps.
-        if self.n_updates % cfg.td3_policy_delay == 0:
+        # Actor (unweighted), every policy_delay critic steps.
+        if self.n_updates % p.policy_delay == 0:
             pi = self.actor(x)
             with frozen(self.critic1):
-                actor_loss = -self.critic1(x, pi).mean() + cfg.action_l2 * (pi / self.max_action).pow(2).mean()
+                actor_loss = -self.critic1(x, pi).mean() + p.action_l2 * (pi / self.max_action).pow(2).mean()
             self.actor_opt.zero_grad(set_to_none=True)
             actor_loss.backward()
             self.actor_opt.step()

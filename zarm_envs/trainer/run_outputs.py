@@ -1,13 +1,14 @@
-"""Run outputs: progress.csv (rewritten from the history each epoch), TensorBoard scalars, curve.png."""
+"""Run outputs: progress.csv (rewritten from the history each epoch), TensorBoard scalars, curve.png, and
+the terminal (progress bar and epoch messages)."""
 
 from __future__ import annotations
 
 import csv
 import math
-import os
 from pathlib import Path
 from typing import Any
 
+from zarm_envs.atomic_write import atomic_path
 from zarm_envs.trainer.convergence import convergence_report, moving_average
 
 
@@ -46,17 +47,14 @@ class RunLogger:
             self.writer.flush()
 
     def write_csv(self, history: list[dict[str, Any]]) -> None:
-        """progress.csv, atomically (tmp then os.replace)."""
+        """progress.csv, atomically."""
         if not history:
             return
         fields = list(dict.fromkeys(k for row in history for k in row))
-        path = self.run_dir / "progress.csv"
-        tmp = path.with_suffix(".csv.tmp")
-        with open(tmp, "w", newline="") as f:
+        with atomic_path(self.run_dir / "progress.csv") as tmp, open(tmp, "w", newline="") as f:
             writer = csv.DictWriter(f, fieldnames=fields)
             writer.writeheader()
             writer.writerows(history)
-        os.replace(tmp, path)
 
     def write_curve(self, history: list[dict[str, Any]], title: str) -> None:
         """curve.png: test success, its moving average and where that reached the convergence level and has
@@ -95,11 +93,11 @@ class RunLogger:
         top.set_xlabel("env steps [thousands]")
         ax.set_title(title, fontsize=9)
         fig.tight_layout()
-        path = self.run_dir / "curve.png"
-        tmp = self.run_dir / "curve.tmp.png"
-        fig.savefig(tmp)
-        plt.close(fig)
-        os.replace(tmp, path)
+        try:
+            with atomic_path(self.run_dir / "curve.png") as tmp:
+                fig.savefig(tmp, format="png")
+        finally:
+            plt.close(fig)
 
     def close(self) -> None:
         """Flush and close TensorBoard."""
@@ -109,3 +107,39 @@ class RunLogger:
 
 def _tb_key(key: str) -> str:
     return key if "/" in key else f"charts/{key}"
+
+
+class Console:
+    """The run's terminal output: a tqdm bar over the planned cycles (if asked for) and one-line messages.
+
+    Args:
+        total_cycles: Cycles of the whole run.
+        done_cycles: Cycles already done (a resumed run).
+        bar: Show the progress bar; without it, messages go to stdout.
+    """
+
+    def __init__(self, total_cycles: int, done_cycles: int, bar: bool = True) -> None:
+        self.bar = None
+        if bar:
+            from tqdm import tqdm
+
+            self.bar = tqdm(total=total_cycles, initial=done_cycles, unit="cycle", dynamic_ncols=True)
+
+    def cycle_done(self, test_success: float, train_success: float, steps_per_s: float) -> None:
+        """Advance the bar by one cycle and show the latest rates."""
+        if self.bar is not None:
+            self.bar.update(1)
+            self.bar.set_postfix(test_success=f"{test_success:.2f}", train_success=f"{train_success:.2f}",
+                                 SPS=f"{steps_per_s:.0f}")
+
+    def say(self, message: str) -> None:
+        """Print one line (above the bar, if there is one)."""
+        if self.bar is not None:
+            self.bar.write(message)
+        else:
+            print(message, flush=True)
+
+    def close(self) -> None:
+        """Close the bar."""
+        if self.bar is not None:
+            self.bar.close()

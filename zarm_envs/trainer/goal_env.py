@@ -3,12 +3,16 @@
 from __future__ import annotations
 
 import importlib
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import gymnasium as gym
 import numpy as np
 
 from zarm_envs.trainer.errors import ConfigError
+
+TRAIN_STREAM, TEST_STREAM, EVAL_STREAM = 0, 1, 2
+"""Seed streams of `seed_for`: exploration episodes, the per-epoch test episodes, `zarm-eval`'s episodes."""
 
 
 @dataclass(frozen=True)
@@ -22,7 +26,7 @@ class EnvSpec:
     max_action: float
 
 
-def make_env(env_id: str, **kwargs) -> gym.Env:
+def make_env(env_id: str, **kwargs: object) -> gym.Env:
     """``gym.make`` after importing zarm_envs and, for ``module:Id``, ``module``.
 
     Raises:
@@ -69,7 +73,7 @@ def describe(env: gym.Env) -> EnvSpec:
                    max_action=float(action.high.flat[0]))
 
 
-def reward_fn(env: gym.Env):
+def reward_fn(env: gym.Env) -> Callable[[np.ndarray, np.ndarray], np.ndarray]:
     """The env's batched reward as ``f(achieved_goal, desired_goal)``, called positionally with info=None:
     the goal-env convention fixes the order, not the names (gymnasium-robotics' Fetch calls its second
     parameter ``goal``)."""
@@ -82,5 +86,6 @@ def reward_fn(env: gym.Env):
 
 
 def seed_for(seed: int, stream: int, index: int) -> int:
-    """A reset seed for (run seed, stream: 0 train / 1 test / 2 eval, episode index): distinct and stable."""
+    """A reset seed for (run seed, stream: TRAIN_STREAM / TEST_STREAM / EVAL_STREAM, episode index): distinct
+    and stable."""
     return int(np.random.SeedSequence([seed, stream, index]).generate_state(1)[0])
