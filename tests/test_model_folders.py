@@ -19,7 +19,8 @@ def test_model_folder_is_complete(model):
     folder = assets_dir() / model
     for name in (f"{model}.xml", "scene.xml", f"{model}.png", "README.md", "LICENSE", "CHANGELOG.md"):
         assert (folder / name).is_file(), f"{folder} lacks {name}"
-    assert re.search(r"^## \d{4}-\d{2}-\d{2}$", (folder / "CHANGELOG.md").read_text(), re.MULTILINE), "undated CHANGELOG"
+    changelog = (folder / "CHANGELOG.md").read_text()
+    assert re.search(r"^## \d{4}-\d{2}-\d{2}$", changelog, re.MULTILINE), f"{model}/CHANGELOG.md has no dated entry"
     assert "Apache License" in (folder / "LICENSE").read_text()
 
 

@@ -79,7 +79,8 @@ def test_tabletop_scene_is_the_envs_table_and_physics():
     np.testing.assert_array_equal(scene.geom_size[table.id], ZARM_TABLE.half_size)
     np.testing.assert_array_equal(scene.body_pos[table.bodyid[0]], ZARM_TABLE.center)
     np.testing.assert_array_equal(scene.geom_size[table.id], env_model.geom_size[env_model.geom("table_top").id])
-    np.testing.assert_array_equal(scene.geom_pos[scene.geom("floor").id], env_model.geom_pos[env_model.geom("floor").id])
+    floor_pos = env_model.geom_pos[env_model.geom("floor").id]
+    np.testing.assert_array_equal(scene.geom_pos[scene.geom("floor").id], floor_pos)
     assert scene.opt.timestep == env_model.opt.timestep
     assert scene.opt.integrator == env_model.opt.integrator == mujoco.mjtIntegrator.mjINT_IMPLICITFAST
 
