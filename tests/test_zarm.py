@@ -85,7 +85,6 @@ def _place(env, q: np.ndarray) -> None:
     data.qvel[:] = 0.0
     data.ctrl[robot._arm_act] = q
     data.ctrl[robot._arm_vel_act] = 0.0
-    robot._q_start_of_step = q.copy()
     mujoco.mj_forward(env.model, data)
 
 

@@ -14,7 +14,8 @@ from dm_control import mjcf
 
 from zarm_envs._paths import asset_path
 from zarm_envs.core import GripperSensors, Robot
-from zarm_envs.ik import CartesianController, IKResult, IKSettings
+from zarm_envs.ik import CartesianController, IKSettings
+from zarm_envs.robots.step_plan import StepPlan, linear_ramp
 from zarm_envs.scene import TabletopScene
 from zarm_envs.twin.pose import pose_to_movel
 
@@ -32,8 +33,6 @@ FINGER_TRAVEL = 0.05
 FINGER_STEP = 0.025
 """Finger travel per unit of gripper action per control step [m] (full stroke in 2 steps, assumed)."""
 _SETTLE_STEPS = 300
-SERVO_PERIOD_SUBSTEPS = 2
-"""Physics substeps per streamed joint set-point (4 ms; the controller streams ServoJ set-points every 8 ms)."""
 _GUARDED = ("gripper", "right_finger", "left_finger")
 """Gripper bodies whose geoms IK keeps off the table (with the wrist's geoms)."""
 
@@ -110,8 +109,8 @@ class ZArmS622(Robot):
             raise ValueError(f"start_tcp {self.start_tcp} lies outside the workspace box")
         self.ik_settings, self.control_dt, self.real_time = ik, control_dt, real_time
         self.block_gripper = True
-        self.last_ik: IKResult | None = None
-        self.last_target = self.start_tcp.copy()
+        self.last_plan: StepPlan | None = None
+        """The plan of the last control step (None before the first step of an episode)."""
 
     # ------------------------------------------------------------------ composition
     def attach(self, scene: TabletopScene, block_gripper: bool) -> None:
@@ -125,13 +124,11 @@ class ZArmS622(Robot):
         self._arm_qpos = np.array([model.jnt_qposadr[model.joint(j).id] for j in ARM_JOINTS])
         self._arm_act = np.array([model.actuator(f"{ARM}/actuator{i}").id for i in range(1, 7)])
         self._arm_vel_act = np.array([model.actuator(f"{ARM}/velocity{i}").id for i in range(1, 7)])
-        for ids in (self._arm_act, self._arm_vel_act):  # `simulate` writes set-points through slices
+        for ids in (self._arm_act, self._arm_vel_act):  # `execute` writes set-points through slices
             if not np.array_equal(ids, np.arange(ids[0], ids[0] + 6)):
                 raise ValueError(f"the arm's actuators must be contiguous in the model, got ids {ids}")
         self._position_ctrl = slice(self._arm_act[0], self._arm_act[0] + 6)
         self._velocity_ctrl = slice(self._arm_vel_act[0], self._arm_vel_act[0] + 6)
-        self._q_start_of_step = np.zeros(6)
-        self._last_joint_step = np.zeros(6)
         fingers = [f"{ARM}/{GRIPPER}/{side}_finger" for side in ("right", "left")]
         self._finger_qpos = np.array([model.jnt_qposadr[model.joint(f).id] for f in fingers])
         self._finger_act = np.array([model.actuator(f"{ARM}/{GRIPPER}/fingers").id])
@@ -197,72 +194,67 @@ class ZArmS622(Robot):
         data.qpos[self._arm_qpos] = q
         data.ctrl[self._arm_act] = q
         data.ctrl[self._arm_vel_act] = 0.0
-        self._q_start_of_step = q.copy()
         data.qpos[self._finger_qpos] = 0.0
         data.ctrl[self._finger_act] = 0.0
         mujoco.mj_step(model, data, nstep=_SETTLE_STEPS)
 
     def reset(self, model: mujoco.MjModel, data: mujoco.MjData) -> None:
-        self._q_start_of_step = data.ctrl[self._arm_act].copy()
-        self._last_joint_step = np.zeros(6)
-        self.last_ik = None
-        self.last_target = self.start_tcp.copy()
+        self.last_plan = None
 
     def step(
         self, model: mujoco.MjModel, data: mujoco.MjData, displacement: np.ndarray, gripper: float, n_substeps: int
     ) -> None:
-        self.apply_action(data, displacement, gripper)
-        self.simulate(model, data, n_substeps)
+        plan = self.plan_step(data, displacement, gripper)
+        self.execute(model, data, plan, n_substeps)
+        self.last_plan = plan
 
-    def apply_action(self, data: mujoco.MjData, displacement: np.ndarray, gripper: float) -> None:
+    def plan_step(self, data: mujoco.MjData, displacement: np.ndarray, gripper: float) -> StepPlan:
+        """IK's plan for one control step: the TCP shifted by `displacement` [m], gripper action in [-1, 1]."""
         # As the Fetch tasks: the target is the current TCP shifted by the delta, clipped to the workspace.
         target = (data.site_xpos[self._tcp_site] + displacement).clip(self.workspace_low, self.workspace_high)
-        # Seed from the commanded joints (data.ctrl), not the measured ones.
+        # Seed from the commanded joints (the servos' set-point), not the measured ones.
+        joint_start = data.ctrl[self._position_ctrl].copy()
         speed_limit = "step" if self.real_time else "iteration"
-        self.last_ik = self.controller.solve(data.ctrl[self._arm_act], target, self.tcp_quat, speed_limit=speed_limit)
-        self.last_target = target
-        self._q_start_of_step = data.ctrl[self._arm_act].copy()
-        data.ctrl[self._arm_act] = self.last_ik.q  # `simulate` streams the way there
+        ik = self.controller.solve(joint_start, target, self.tcp_quat, speed_limit=speed_limit)
+        finger_setpoint = None
         if not self.block_gripper:
             # As Fetch's gripper: the set-point moves from the current travel, so holding -1 squeezes.
             travel = data.qpos[self._finger_qpos[0]] + gripper * FINGER_STEP
-            data.ctrl[self._finger_act] = np.clip(travel, 0.0, FINGER_TRAVEL)
+            finger_setpoint = float(np.clip(travel, 0.0, FINGER_TRAVEL))
+        return StepPlan(joint_start, ik.q, finger_setpoint, ik, target)
 
-    def simulate(self, model: mujoco.MjModel, data: mujoco.MjData, n_substeps: int) -> None:
-        """Stream this step's joint target as a linear ramp, one set-point per servo period.
+    def execute(self, model: mujoco.MjModel, data: mujoco.MjData, plan: StepPlan, n_substeps: int) -> None:
+        """Stream `plan` to the servos over `n_substeps` physics substeps.
 
-        Each set-point carries the ramp's velocity as feed-forward, except the last, which holds the
-        target at zero velocity so the arm settles on it.
+        The joints follow `linear_ramp`; a servo profile (e.g. jerk-limited) replaces it here.
         """
+        if plan.finger_setpoint is not None:
+            data.ctrl[self._finger_act] = plan.finger_setpoint
+        setpoints = linear_ramp(plan.joint_start, plan.joint_target, n_substeps, model.opt.timestep)
         position, velocity = data.ctrl[self._position_ctrl], data.ctrl[self._velocity_ctrl]
-        q0, q1 = self._q_start_of_step, position.copy()
-        periods = max(1, n_substeps // SERVO_PERIOD_SUBSTEPS)
-        joint_step = q1 - q0
-        ramp = q0 + (np.arange(1, periods + 1) / periods)[:, None] * joint_step
-        np.divide(joint_step, n_substeps * model.opt.timestep, out=velocity)
-        for i in range(periods - 1):
-            position[:] = ramp[i]
-            mujoco.mj_step(model, data, nstep=SERVO_PERIOD_SUBSTEPS)
-        position[:] = q1
-        velocity[:] = 0.0
-        mujoco.mj_step(model, data, nstep=n_substeps - SERVO_PERIOD_SUBSTEPS * (periods - 1))
-        self._q_start_of_step = q1
-        self._last_joint_step = joint_step
+        for joint_position, joint_velocity, substeps in zip(*setpoints):
+            position[:] = joint_position
+            velocity[:] = joint_velocity
+            mujoco.mj_step(model, data, nstep=substeps)
 
     def _speed_ratio(self) -> float:
         """Largest joint motion of the last step over what the joint's rated speed allows in one step."""
-        return float((np.abs(self._last_joint_step) / self._joint_step_budget).max())
+        if self.last_plan is None:
+            return 0.0
+        joint_step = self.last_plan.joint_target - self.last_plan.joint_start
+        return float((np.abs(joint_step) / self._joint_step_budget).max())
 
     def info(self, data: mujoco.MjData) -> dict[str, Any]:
         """Joint positions, the commanded TCP pose (m + wxyz, and MoveL mm + ZYX deg), the IK residual."""
-        ik = self.last_ik
+        plan = self.last_plan
+        target = self.start_tcp if plan is None else plan.tcp_target
         return {
             "joint_pos": data.qpos[self._arm_qpos].copy(),
             "joint_cmd": data.ctrl[self._arm_act].copy(),
-            "tcp_target_pos": self.last_target.copy(),
+            "tcp_target_pos": target.copy(),
             "tcp_target_quat": self.tcp_quat.copy(),
-            "movel_pose": np.concatenate([self.last_target * 1000.0, self._movel_angles]),
-            "ik_residual": 0.0 if ik is None else ik.position_error,
-            "ik_iterations": 0 if ik is None else ik.iterations,
+            "movel_pose": np.concatenate([target * 1000.0, self._movel_angles]),
+            "ik_residual": 0.0 if plan is None else plan.ik.position_error,
+            "ik_iterations": 0 if plan is None else plan.ik.iterations,
             "joint_speed_ratio": self._speed_ratio(),
         }
