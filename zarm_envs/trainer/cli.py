@@ -13,6 +13,7 @@ from typing import Any
 from zarm_envs.errors import ZArmEnvsError
 from zarm_envs.trainer.checkpoint import CHECKPOINT_NAME
 from zarm_envs.trainer.config import PRESETS, RESUME_OVERRIDABLE, TrainConfig, field_docs, preset_values
+from zarm_envs.trainer.config_reference import flag, setting_flags
 from zarm_envs.trainer.errors import ConfigError, TrainerError
 
 
@@ -29,14 +30,7 @@ def parse_keyword(text: str) -> tuple[str, Any]:
 
 def _describe(values: dict[str, Any]) -> str:
     """Field values as the flags that set them, e.g. ``--polyak 0.995 --hidden 400 300``."""
-    flags = []
-    for key, value in values.items():
-        flag = "--" + key.replace("_", "-")
-        if isinstance(value, bool):
-            flags.append(flag if value else "--no-" + flag[2:])
-        else:
-            flags.append(f"{flag} {' '.join(map(str, value)) if isinstance(value, tuple) else value}")
-    return " ".join(flags)
+    return " ".join(setting_flags(key, value) for key, value in values.items())
 
 
 def _train_parser() -> argparse.ArgumentParser:
@@ -48,24 +42,24 @@ def _train_parser() -> argparse.ArgumentParser:
     docs = field_docs(TrainConfig)
     defaults = TrainConfig()
     for f in dataclasses.fields(TrainConfig):
-        flag = "--" + f.name.replace("_", "-")
+        name = flag(f.name)
         default = getattr(defaults, f.name)
         # SUPPRESS: only flags given on the command line appear in the namespace (needed for --resume).
         kwargs = {"help": f"{docs.get(f.name, '')} (default: {default})", "default": argparse.SUPPRESS}
         if isinstance(default, bool):
-            parser.add_argument(flag, action=argparse.BooleanOptionalAction, **kwargs)
+            parser.add_argument(name, action=argparse.BooleanOptionalAction, **kwargs)
         elif isinstance(default, tuple):
-            parser.add_argument(flag, type=int, nargs="+", metavar="WIDTH", **kwargs)
+            parser.add_argument(name, type=int, nargs="+", metavar="WIDTH", **kwargs)
         elif isinstance(default, dict):
-            parser.add_argument(flag, type=parse_keyword, nargs="+", metavar="KEY=VALUE", **kwargs)
+            parser.add_argument(name, type=parse_keyword, nargs="+", metavar="KEY=VALUE", **kwargs)
         else:
-            parser.add_argument(flag, type=type(default), **kwargs)
+            parser.add_argument(name, type=type(default), **kwargs)
     parser.add_argument("--preset", metavar="NAME", default=None,
                         help=f"start a new run from a named group of settings ({', '.join(PRESETS)}); flags given "
                              f"beside it win (drlib: {_describe(PRESETS['drlib'])})")
     parser.add_argument("--resume", metavar="RUN_DIR_OR_CHECKPOINT", default=None,
                         help="continue a run from its checkpoint (the stored config is used; only "
-                             f"{', '.join('--' + name.replace('_', '-') for name in RESUME_OVERRIDABLE)} may be given)")
+                             f"{', '.join(flag(name) for name in RESUME_OVERRIDABLE)} may be given)")
     parser.add_argument("--overwrite", action="store_true",
                         help="start a fresh run even if --run-dir already holds a checkpoint (it is replaced at "
                              "the first epoch; the old tb/ event files are removed at the start)")
