@@ -1,6 +1,6 @@
 """Calibration accuracy: our joint reprojection fit vs every OpenCV closed form, on the same seeded data.
 
-    python benchmarks/calibration_accuracy.py [--trials 100] [--images] [--out benchmarks/calibration_accuracy.md]
+    python -m benchmarks.calibration.accuracy [--trials 100] [--images] [--out docs/calibration_accuracy.md]
 
 Each trial (seed 2000 + k): a random eye-to-hand setup (`calibration.simulate.random_mounts`: camera about
 0.9 m from the Z-Arm workspace, 640x480, f = 600 px, no distortion) and 15 flange poses from one of two view
@@ -43,8 +43,6 @@ from pathlib import Path
 import cv2
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
-
 from calibration.bounds import camera_error_samples, crlb_covariance
 from calibration.closed_form import ALL_METHODS, closed_form
 from calibration.errors import SolverError
@@ -53,6 +51,7 @@ from calibration.simulate import DEFAULT_CAMERA, Scenario, corner_views, planned
 from calibration.solver import FitOptions, fit, solve_pnp
 from calibration.targets import AprilTagTarget, CharucoTarget
 from calibration.transforms import invert, transform_error
+from zarm_envs.atomic_write import write_text_atomic
 
 TARGETS = {
     "AprilTag tag36h11, 80 mm": AprilTagTarget("tag36h11", 0, 0.08),
@@ -248,13 +247,13 @@ def main() -> int:
         lines += run_images(args.trials)
     lines.append("\nSummary (median translation; ratio = best closed form / ours; ceiling = best closed form / bound):\n")
     lines += [f"- {line}" for line in summary]
-    lines.append(f"\n({time.time() - t0:.0f} s; command: python benchmarks/calibration_accuracy.py "
+    lines.append(f"\n({time.time() - t0:.0f} s; command: python -m benchmarks.calibration.accuracy "
                  f"--trials {args.trials}{' --images' if args.images else ''}; target >= 10x: "
                  f"{'met' if ok else 'NOT met'} in every row of the {GEOMETRIES[0]!r} geometry)")
     text = "\n".join(lines)
     print(text)
     if args.out:
-        args.out.write_text(text + "\n")
+        write_text_atomic(args.out, text + "\n")
     return 0 if ok else 1
 
 

@@ -14,17 +14,17 @@ default), smooth it with a trailing 5-epoch moving average, and report the first
 smoothed curve is >= 0.9 (and >= 0.95) and stays there for every later epoch measured. The raw first
 crossing (unsmoothed seed mean) is reported too. A run that stopped before that is "not reached by epoch N".
 
-    python benchmarks/trainer_curves.py --envs zarm_envs/FetchPush-v0 --algos ddpg td3 --seeds 0 1 --epochs 100
-    python benchmarks/trainer_curves.py --envs zarm_envs/FetchPickAndPlace-v0 --algos td3 --seeds 0 1 --epochs 150
-    python benchmarks/trainer_curves.py --envs zarm_envs/FetchPush-v0 --algos ddpg --seeds 0 --epochs 150 \
+    python -m benchmarks.trainer.curves --envs zarm_envs/FetchPush-v0 --algos ddpg td3 --seeds 0 1 --epochs 100
+    python -m benchmarks.trainer.curves --envs zarm_envs/FetchPickAndPlace-v0 --algos td3 --seeds 0 1 --epochs 150
+    python -m benchmarks.trainer.curves --envs zarm_envs/FetchPush-v0 --algos ddpg --seeds 0 --epochs 150 \
         --set target_update=update polyak=0.99 lr_critic=0.002 buffer_size=204000 --out out/drlib_recipe
-    python benchmarks/trainer_curves.py --envs zarm_envs/FetchPickAndPlace-v0 --algos td3 --seeds 0 --epochs 250 \
+    python -m benchmarks.trainer.curves --envs zarm_envs/FetchPickAndPlace-v0 --algos td3 --seeds 0 --epochs 250 \
         --preset drlib --out out/pnp_drlib      # DRLib's HER-TD3 settings (zarm-train --preset drlib)
-    python benchmarks/trainer_curves.py --summarize out/curves      # table + curves.png from the CSV only
-    python benchmarks/trainer_curves.py --summarize a.csv b/ --max-epoch 50 --plot ab.png   # merged runs
-    python benchmarks/trainer_curves.py --summarize old.csv "beta annealed=new/" --only-replays pher-rank
-    python benchmarks/trainer_curves.py --summarize out/curves --per-seed   # and one line per seed
-    python benchmarks/trainer_curves.py --summarize out/curves --compare her pher-rank   # per-seed test
+    python -m benchmarks.trainer.curves --summarize out/curves      # table + curves.png from the CSV only
+    python -m benchmarks.trainer.curves --summarize a.csv b/ --max-epoch 50 --plot ab.png   # merged runs
+    python -m benchmarks.trainer.curves --summarize old.csv "beta annealed=new/" --only-replays pher-rank
+    python -m benchmarks.trainer.curves --summarize out/curves --per-seed   # and one line per seed
+    python -m benchmarks.trainer.curves --summarize out/curves --compare her pher-rank   # per-seed test
 """
 
 from __future__ import annotations
@@ -36,229 +36,22 @@ import os
 import signal
 import sys
 import time
-from collections import defaultdict
 from pathlib import Path
 
 os.environ.setdefault("MUJOCO_GL", "egl")
-sys.path.insert(0, str(Path(__file__).resolve().parent.parent))  # this checkout's zarm_envs, not an installed one
 
-from zarm_envs.trainer.convergence import epoch_reached_and_held, moving_average
-from zarm_envs.trainer.convergence import first_at_least as first_epoch_at_least
-
-THRESHOLDS = (0.9, 0.95)
-SMOOTH = 5
-
-
-def epochs_to(curve: list[float], threshold: float, smooth: int) -> int | None:
-    """First 1-based epoch whose trailing moving average is >= threshold and stays so; None if never."""
-    return epoch_reached_and_held(curve, threshold, smooth)
-
-
-def first_at_least(curve: list[float], threshold: float) -> int | str:
-    """First 1-based epoch with a value >= threshold ("-" if none)."""
-    first = first_epoch_at_least(curve, threshold)
-    return "-" if first is None else first
-
-
-def summarize_seeds(rows: list[dict], last: int = 10) -> list[dict]:
-    """One line per (env, algo, replay, seed): when its own MA5 first reaches 0.5 and 0.9, when it reaches
-    0.9 and stays, its best MA5, and its mean test success over its last `last` epochs."""
-    groups: dict[tuple, dict[int, float]] = defaultdict(dict)
-    for r in rows:
-        groups[(r["env"], r["algo"], r["replay"], int(r["seed"]))][int(r["epoch"])] = float(r["test_success"])
-    out = []
-    for (env, algo, replay, seed), by_epoch in sorted(groups.items()):
-        curve = [by_epoch[e] for e in sorted(by_epoch)]
-        smoothed = moving_average(curve, SMOOTH)
-        n = len(curve)
-
-        stays = epochs_to(curve, 0.9, SMOOTH)
-        tail = curve[-last:]
-        out.append({"env": env, "algo": algo, "replay": replay, "seed": seed, "epochs": n,
-                    f"first_ma{SMOOTH}_0.5": first_at_least(smoothed, 0.5), f"first_ma{SMOOTH}_0.9": first_at_least(smoothed, 0.9),
-                    f"ma{SMOOTH}_0.9_stays": stays if stays is not None else "-",
-                    "first_raw_0.9": first_at_least(curve, 0.9),
-                    f"best_ma{SMOOTH}": round(max(smoothed), 3) if smoothed else float("nan"),
-                    f"last_{last}_epochs": f"{n - len(tail) + 1}-{n}",
-                    f"mean_last_{last}": round(sum(tail) / len(tail), 3) if tail else float("nan")})
-    return out
-
-
-def seed_convergence(rows: list[dict]) -> dict[tuple, dict[int, tuple[int, bool]]]:
-    """Per (env, algo, replay) and seed: (epoch, converged). converged: the seed's own MA5 is >= 0.9 from
-    that epoch on; otherwise the epoch is the seed's last one (right-censored: not converged by then)."""
-    curves: dict[tuple, dict[int, dict[int, float]]] = defaultdict(lambda: defaultdict(dict))
-    for r in rows:
-        curves[(r["env"], r["algo"], r["replay"])][int(r["seed"])][int(r["epoch"])] = float(r["test_success"])
-    out: dict[tuple, dict[int, tuple[int, bool]]] = {}
-    for key, by_seed in curves.items():
-        out[key] = {}
-        for seed, by_epoch in by_seed.items():
-            stays = epochs_to([by_epoch[e] for e in sorted(by_epoch)], 0.9, SMOOTH)
-            out[key][seed] = (stays, True) if stays is not None else (len(by_epoch), False)
-    return out
-
-
-def logrank_splits(treated: list[tuple[int, bool]], baseline: list[tuple[int, bool]]) -> tuple[float, list[float]]:
-    """Log-rank statistic of `treated` against `baseline` (positive: treated converges earlier), and the same
-    statistic for every way to split the pooled seeds into groups of these sizes (the permutation
-    distribution). Empty when no seed converged: then the test has nothing to rank."""
-    from itertools import combinations
-
-    from scipy.stats import CensoredData, logrank
-
-    pooled = treated + baseline
-
-    def statistic(group: tuple[int, ...]) -> float:
-        def data(idx):
-            return CensoredData(uncensored=[pooled[i][0] for i in idx if pooled[i][1]],
-                                right=[pooled[i][0] for i in idx if not pooled[i][1]])
-        rest = [i for i in range(len(pooled)) if i not in group]
-        return float(logrank(data(group), data(rest)).statistic)
-
-    if not any(converged for _, converged in pooled):
-        return float("nan"), []
-    observed = statistic(tuple(range(len(treated))))
-    return observed, [statistic(group) for group in combinations(range(len(pooled)), len(treated))]
-
-
-def permutation_p(observed: float, splits: list[float]) -> float:
-    """Exact one-sided p-value: the share of the splits whose statistic is at least the observed one (1.0
-    without splits). Exact for few seeds, where the asymptotic p-value is not."""
-    return sum(s >= observed - 1e-12 for s in splits) / len(splits) if splits else 1.0
-
-
-def logrank_permutation(treated: list[tuple[int, bool]], baseline: list[tuple[int, bool]]) -> tuple[float, float]:
-    """Log-rank statistic of `treated` against `baseline` (positive: treated converges earlier) and its exact
-    one-sided permutation p-value (`logrank_splits`, `permutation_p`)."""
-    observed, splits = logrank_splits(treated, baseline)
-    return observed, permutation_p(observed, splits)
-
-
-MAX_STRATIFIED_SPLITS = 5_000_000
-
-
-def stratified_permutation(strata: list[tuple[float, list[float]]]) -> tuple[float, float]:
-    """Exact one-sided p-value over several strata (e.g. Push DDPG, Push TD3, PickAndPlace TD3): the statistic
-    is the sum of the strata's log-rank z, and the seeds are permuted within each stratum only, never across.
-    `strata` holds each stratum's (observed, splits) from `logrank_splits`; strata without splits are skipped."""
-    import numpy as np
-
-    strata = [(obs, splits) for obs, splits in strata if splits]
-    if not strata:
-        return float("nan"), 1.0
-    total = int(np.prod([len(splits) for _, splits in strata], dtype=np.float64))
-    if total > MAX_STRATIFIED_SPLITS:
-        raise SystemExit(f"--compare: {total} within-stratum permutations over {len(strata)} strata is more than "
-                         f"{MAX_STRATIFIED_SPLITS}; compare fewer strata at a time")
-    sums = np.zeros(1)
-    for _, splits in strata:
-        sums = (sums[:, None] + np.asarray(splits)[None, :]).ravel()
-    observed = sum(obs for obs, _ in strata)
-    return observed, float(np.mean(sums >= observed - 1e-9))
-
-
-def compare_replays(rows: list[dict], baseline: str, treated: str) -> list[dict]:
-    """Per (env, algo): each seed's epochs to MA5 >= 0.9 that stays for both replays (">N": not by its last
-    epoch N), how many converged, and the exact permutation log-rank p-value that `treated` converges earlier.
-    With two or more (env, algo) strata, a last line pools them (`stratified_permutation`)."""
-    conv = seed_convergence(rows)
-    replays = sorted({replay for _, _, replay in conv})
-    for name in (baseline, treated):
-        if name not in replays:
-            raise SystemExit(f"--compare: no rows have replay {name!r}; the inputs have {replays} "
-                             "(a TAG=OUT input renames its prioritized replays to 'NAME [TAG]')")
-    out, strata, pairs = [], [], []
-
-    def converged(seeds: list[tuple[int, bool]]) -> str:
-        return f"{sum(c for _, c in seeds)}/{len(seeds)}"
-
-    for env, algo in sorted({(e, a) for e, a, _ in conv}):
-        a, b = conv.get((env, algo, treated)), conv.get((env, algo, baseline))
-        if not a or not b:
-            continue
-        stat, splits = logrank_splits([a[s] for s in sorted(a)], [b[s] for s in sorted(b)])
-        p = permutation_p(stat, splits)
-        strata.append((stat, splits))
-        pairs.append((a, b))
-
-        def times(group):
-            return " ".join(f"s{s}:{t}" if c else f"s{s}:>{t}" for s, (t, c) in sorted(group.items()))
-        out.append({"env": env, "algo": algo, f"{treated} epochs to MA5 0.9 stays": times(a),
-                    f"{baseline} epochs to MA5 0.9 stays": times(b),
-                    "converged": f"{converged(list(a.values()))} vs {converged(list(b.values()))}",
-                    "logrank z": round(stat, 2), "exact one-sided p": round(p, 3)})
-    if len(out) >= 2:
-        stat, p = stratified_permutation(strata)
-        out.append({"env": f"all {len(out)} (stratified)", "algo": "-", f"{treated} epochs to MA5 0.9 stays": "-",
-                    f"{baseline} epochs to MA5 0.9 stays": "-",
-                    "converged": f"{converged([v for a, _ in pairs for v in a.values()])} vs "
-                                 f"{converged([v for _, b in pairs for v in b.values()])}",
-                    "logrank z": f"{stat:.2f} (sum)", "exact one-sided p": f"{p:.2g}"})
-    return out
-
-
-def summarize(rows: list[dict]) -> list[dict]:
-    """One line per (env, algo, replay): seeds, epochs measured, epochs to each threshold."""
-    groups: dict[tuple, dict[int, dict[int, float]]] = defaultdict(lambda: defaultdict(dict))
-    for r in rows:
-        groups[(r["env"], r["algo"], r["replay"])][int(r["seed"])][int(r["epoch"])] = float(r["test_success"])
-    out = []
-    for (env, algo, replay), by_seed in sorted(groups.items()):
-        n_epochs = min(len(v) for v in by_seed.values())
-        mean = [sum(by_seed[s][e] for s in by_seed) / len(by_seed) for e in range(1, n_epochs + 1)]
-        line = {"env": env, "algo": algo, "replay": replay, "seeds": len(by_seed), "epochs_measured": n_epochs,
-                "final_mean_success": round(mean[-1], 3) if mean else float("nan"),
-                "best_smoothed": round(max(moving_average(mean, SMOOTH)), 3) if mean else float("nan")}
-        for th in THRESHOLDS:
-            smoothed = epochs_to(mean, th, SMOOTH)
-            raw = next((i + 1 for i, v in enumerate(mean) if v >= th), None)
-            line[f"epochs_to_{th}_ma{SMOOTH}_stays"] = smoothed if smoothed is not None else f">{n_epochs}"
-            line[f"first_raw_{th}"] = raw if raw is not None else f">{n_epochs}"
-        out.append(line)
-    return out
-
-
-def plot(rows: list[dict], path: Path) -> None:
-    """One panel per (env, algo): seed-mean test success per epoch for each replay, thin lines per seed."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    curves: dict[tuple, dict[str, dict[int, dict[int, float]]]] = defaultdict(lambda: defaultdict(lambda: defaultdict(dict)))
-    for r in rows:
-        curves[(r["env"], r["algo"])][r["replay"]][int(r["seed"])][int(r["epoch"])] = float(r["test_success"])
-    if not curves:
-        return
-    replays = sorted({replay for by_replay in curves.values() for replay in by_replay})
-    legend_below = len(replays) > 3  # a long legend inside the panel would hide the curves' climb
-    height = 3.6 + (0.22 * ((len(replays) + 1) // 2) + 0.3 if legend_below else 0.0)
-    fig, axes = plt.subplots(1, len(curves), figsize=(5.5 * len(curves), height), dpi=110, squeeze=False)
-    color = {replay: f"C{i}" for i, replay in enumerate(replays)}  # one colour per replay in every panel
-    for ax, ((env, algo), by_replay) in zip(axes[0], sorted(curves.items())):
-        for replay, by_seed in sorted(by_replay.items()):
-            n = min(len(v) for v in by_seed.values())
-            mean = [sum(by_seed[s][e] for s in by_seed) / len(by_seed) for e in range(1, n + 1)]
-            line, = ax.plot(range(1, n + 1), mean, color=color[replay], label=f"{replay} ({len(by_seed)} seed{'s' if len(by_seed) != 1 else ''})")
-            for seed_curve in by_seed.values():
-                ax.plot(sorted(seed_curve), [seed_curve[e] for e in sorted(seed_curve)], color=line.get_color(),
-                        alpha=0.25, lw=0.8)
-        ax.set_title(f"{env} {algo}", fontsize=9)
-        ax.set_xlabel("epoch (2,500 env steps)")
-        ax.set_ylabel("test success")
-        ax.set_ylim(-0.03, 1.03)
-        ax.grid(alpha=0.3)
-        if legend_below:
-            ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.2), ncol=2, fontsize=7, frameon=False)
-        else:
-            ax.legend(loc="upper left")
-    fig.tight_layout()
-    fig.savefig(path)
-    plt.close(fig)
+from zarm_envs.atomic_write import atomic_path, write_text_atomic  # noqa: E402
+from zarm_envs.trainer.curve_files import plot_curves, read_rows, tagged_rows  # noqa: E402
+from zarm_envs.trainer.curve_statistics import (  # noqa: E402
+    CurveComparisonError,
+    compare_replays,
+    summarize,
+    summarize_seeds,
+)
 
 
 def print_table(lines: list[dict]) -> None:
+    """The lines as a Markdown table, the first line's keys as the header."""
     if not lines:
         print("no rows")
         return
@@ -267,27 +60,6 @@ def print_table(lines: list[dict]) -> None:
     print("|" + "---|" * len(keys))
     for line in lines:
         print("| " + " | ".join(str(line[k]) for k in keys) + " |")
-
-
-def read_rows(out: Path) -> list[dict]:
-    """The rows of OUT/curves.csv, or of OUT itself if it is a CSV file ([] if missing)."""
-    path = out if out.suffix == ".csv" else out / "curves.csv"
-    if not path.exists():
-        return []
-    with open(path) as f:
-        return list(csv.DictReader(f))
-
-
-def tagged_rows(spec: str, tag_her: bool = False) -> list[dict]:
-    """The rows of a --summarize input `OUT` or `TAG=OUT` (prioritized replays renamed `replay [TAG]`, and
-    uniform `her` too when `tag_her`, to compare variants of HER itself)."""
-    tag, _, out = spec.rpartition("=")
-    rows = read_rows(Path(out))
-    if tag:
-        for r in rows:
-            if tag_her or r["replay"] != "her":
-                r["replay"] = f"{r['replay']} [{tag}]"
-    return rows
 
 
 FIELDS = ["env", "algo", "replay", "seed", "epoch", "test_success", "train_success", "env_steps", "updates",
@@ -311,15 +83,13 @@ def job_rows(run_dir: Path) -> list[dict]:
 
 def write_curves(out: Path, jobs: list[tuple]) -> None:
     """Rebuild OUT/curves.csv from every job's own progress.csv (atomically): one row per job and epoch."""
-    tmp = out / "curves.csv.tmp"
-    with open(tmp, "w", newline="") as f:
+    with atomic_path(out / "curves.csv") as tmp, open(tmp, "w", newline="") as f:
         writer = csv.DictWriter(f, fieldnames=FIELDS)
         writer.writeheader()
         for env, algo, replay, seed in jobs:
             for row in job_rows(out / job_folder(env, algo, replay, seed)):
                 writer.writerow({"env": env, "algo": algo, "replay": replay, "seed": seed,
                                  **{k: row.get(k, "") for k in FIELDS[4:]}})
-    os.replace(tmp, out / "curves.csv")
 
 
 def claim_folder(out: Path) -> None:
@@ -334,7 +104,7 @@ def claim_folder(out: Path) -> None:
         else:
             if other != os.getpid():
                 sys.exit(f"{out} is in use by driver process {other}; give each driver its own --out")
-    lock.write_text(str(os.getpid()))
+    write_text_atomic(lock, str(os.getpid()))
 
 
 class SigintBetweenEpochs:
@@ -348,7 +118,7 @@ class SigintBetweenEpochs:
     def __init__(self) -> None:
         self.requested = False
 
-    def _handle(self, signum, frame) -> None:
+    def _handle(self, signum: int, frame: object) -> None:
         self.requested = True
         print("\nCtrl-C: stopping before the next epoch", flush=True)
 
@@ -392,7 +162,7 @@ def main() -> None:
     parser.add_argument("--epochs", type=int, default=100)
     parser.add_argument("--test-episodes", type=int, default=20)
     parser.add_argument("--time-budget-s", type=float, default=float("inf"), help="stop starting epochs after this")
-    parser.add_argument("--out", default="out/curves")
+    parser.add_argument("--out", default="out/curves", help="folder of the jobs' runs and curves.csv/png")
     parser.add_argument("--set", nargs="+", default=[], metavar="FIELD=VALUE",
                         help="TrainConfig overrides for every new job, e.g. --set target_update=update polyak=0.99")
     parser.add_argument("--preset", metavar="NAME", default=None,
@@ -435,10 +205,13 @@ def main() -> None:
             print_table(summarize_seeds(rows))
         if args.compare:
             print()
-            print_table(compare_replays(rows, *args.compare))
+            try:
+                print_table(compare_replays(rows, *args.compare))
+            except CurveComparisonError as exc:
+                sys.exit(f"--compare: {exc}")
         only = Path(args.summarize[0].split("=")[-1])
         if args.plot or (len(args.summarize) == 1 and only.suffix != ".csv"):
-            plot(rows, Path(args.plot) if args.plot else only / "curves.png")
+            plot_curves(rows, Path(args.plot) if args.plot else only / "curves.png")
         return
 
     from zarm_envs.trainer import TrainConfig
@@ -471,7 +244,7 @@ def main() -> None:
                 print(f"time budget reached before epoch {epoch} of {env} {algo} {replay} seed {seed}", flush=True)
                 write_curves(out, jobs)
                 print_table(summarize(read_rows(out)))
-                plot(read_rows(out), out / "curves.png")
+                plot_curves(read_rows(out), out / "curves.png")
                 return
             # Every call trains the run planned for --epochs (so beta anneals over all of them, as in one
             # uninterrupted zarm-train run) and returns after one epoch.
@@ -490,7 +263,7 @@ def main() -> None:
                 return
     write_curves(out, jobs)
     print_table(summarize(read_rows(out)))
-    plot(read_rows(out), out / "curves.png")
+    plot_curves(read_rows(out), out / "curves.png")
 
 
 if __name__ == "__main__":

@@ -5,9 +5,9 @@ with the trainer's own `rollout`, exactly as the first cycles of `zarm-train` do
 episodes whose object ends more than 1 cm from where it started, and more than 2 cm higher. On Push the first
 epochs learn only from those episodes, so the share says how much signal each noise setting collects.
 
-    python benchmarks/exploration_noise.py                                   # FetchPush, 300 episodes a row
-    python benchmarks/exploration_noise.py --env ZArmPush-v0 --episodes 100
-    python benchmarks/exploration_noise.py --settings 0:0.2:0.3 2:0.3:0.3    # beta:noise_eps:random_eps
+    python -m benchmarks.trainer.exploration_noise                                # FetchPush, 300 episodes a row
+    python -m benchmarks.trainer.exploration_noise --env ZArmPush-v0 --episodes 100
+    python -m benchmarks.trainer.exploration_noise --settings 0:0.2:0.3 2:0.3:0.3 # beta:noise_eps:random_eps
 """
 
 from __future__ import annotations

@@ -6,20 +6,17 @@ version: a Python loop over the batch, each sample descending the tree and each 
 The three are timed in alternating rounds (so a change of machine load hits all of them alike); the table
 gives the median over the rounds of each one's time per step and of the per-round speed-up.
 
-    python benchmarks/trainer_replay.py              # 1M slots, batch 256
-    python benchmarks/trainer_replay.py --slots 100000 --steps 200
+    python -m benchmarks.trainer.replay              # 1M slots, batch 256
+    python -m benchmarks.trainer.replay --slots 100000 --steps 200
 """
 
 from __future__ import annotations
 
 import argparse
-import sys
 import time
-from pathlib import Path
+from collections.abc import Callable
 
 import numpy as np
-
-sys.path.insert(0, str(Path(__file__).resolve().parent.parent))  # this checkout's zarm_envs
 
 from zarm_envs.trainer.prioritized import ProportionalPrioritizer, RankPrioritizer
 
@@ -33,6 +30,7 @@ class LoopSumTree:
         self.min = np.full(2 * self.size, np.inf)
 
     def update(self, i: int, p: float) -> None:
+        """Set leaf i's priority and walk to the root."""
         node = i + self.size
         self.sum[node] = p
         self.min[node] = p
@@ -43,6 +41,7 @@ class LoopSumTree:
             node //= 2
 
     def find(self, mass: float) -> int:
+        """The leaf whose cumulative-sum interval holds `mass`."""
         node = 1
         while node < self.size:
             left = 2 * node
@@ -54,6 +53,7 @@ class LoopSumTree:
         return node - self.size
 
     def sample(self, batch: int, rng: np.random.Generator, beta: float) -> tuple[list[int], list[float]]:
+        """Stratified sample of `batch` leaves and their IS weights, one descent per sample."""
         segment = self.sum[1] / batch
         idx, weights = [], []
         for k in range(batch):
@@ -63,7 +63,8 @@ class LoopSumTree:
         return idx, weights
 
 
-def time_steps(step, n: int) -> float:
+def time_steps(step: Callable[[], None], n: int) -> float:
+    """Mean seconds of `step()` over `n` calls after one warm-up call."""
     step()  # warm-up
     t0 = time.perf_counter()
     for _ in range(n):
@@ -132,6 +133,7 @@ def main() -> None:
     print(f"| vectorised sum/min-tree (pher-prop) | {t_fast * 1e3:.3f} | {up_fast:.1f}x |")
     print(f"| rank-based, re-sorted every 40 updates, amortised (pher-rank) | {t_rank * 1e3:.3f} | {up_rank:.1f}x |")
     print(f"pher-prop speed-up per round: {rounds}")
+
 
 if __name__ == "__main__":
     main()

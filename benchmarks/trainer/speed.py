@@ -7,9 +7,9 @@ Both sides: the same env, 3 x 256 MLPs, batch 256, one gradient step per env ste
     python3 -m venv /tmp/sb3-venv && /tmp/sb3-venv/bin/pip install "torch==2.13.0" stable-baselines3 \\
         "gymnasium==1.4.0" "mujoco==4.0.1" dm-control
 
-    python benchmarks/trainer_speed.py --sb3-python /tmp/sb3-venv/bin/python --env zarm_envs/FetchPush-v0
-    python benchmarks/trainer_speed.py --skip-sb3        # only our seconds per default epoch
-    python benchmarks/trainer_speed.py --precisions fp32 bf16   # ours in both precisions, then SB3 (fp32)
+    python -m benchmarks.trainer.speed --sb3-python /tmp/sb3-venv/bin/python --env zarm_envs/FetchPush-v0
+    python -m benchmarks.trainer.speed --skip-sb3        # only our seconds per default epoch
+    python -m benchmarks.trainer.speed --precisions fp32 bf16   # ours in both precisions, then SB3 (fp32)
 
 SB3 always runs in fp32; our bf16 rows use `--precision bf16` (bfloat16 hidden-layer products under autocast).
 
@@ -29,8 +29,8 @@ import tempfile
 import time
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parent.parent
-sys.path.insert(0, str(ROOT))
+ROOT = Path(__file__).resolve().parents[2]
+"""The repository root: on the SB3 process's PYTHONPATH, so that it imports this checkout's zarm_envs."""
 os.environ.setdefault("MUJOCO_GL", "egl")
 
 SB3_SCRIPT = r"""
@@ -62,6 +62,7 @@ print(json.dumps({"wall_s": wall, "env_steps": steps, "updates": steps - 50}))
 
 def ours(algo: str, env_id: str, updates_per_cycle: int, n_test: int, run_dir: str, precision: str = "fp32",
          threads: int = 1) -> dict:
+    """One epoch of zarm-train (HER replay, seed 0): its wall, rollout and update seconds, steps and updates."""
     from zarm_envs.trainer import TrainConfig
     from zarm_envs.trainer.loop import train
 
@@ -76,6 +77,7 @@ def ours(algo: str, env_id: str, updates_per_cycle: int, n_test: int, run_dir: s
 
 
 def sb3(python: str, algo: str, env_id: str, steps: int, threads: int = 1) -> dict:
+    """SB3's algo + HerReplayBuffer for `steps` env steps in the interpreter `python`: wall seconds, steps, updates."""
     env = {**os.environ, "PYTHONPATH": str(ROOT), "OMP_NUM_THREADS": str(threads)}
     out = subprocess.run([python, "-c", SB3_SCRIPT, algo, env_id, str(steps), str(threads)], env=env, capture_output=True,
                          text=True, check=True)

@@ -3,24 +3,23 @@
 The README's "FLOP-bound" figures come from here. One torch thread unless --threads; random batches of 256,
 the default 3 x 256 nets, FetchPush-sized inputs (25 observation + 3 goal dimensions, 4 action dimensions).
 
-    python benchmarks/trainer_update_cost.py                 # products, then TD3 and SAC updates
-    python benchmarks/trainer_update_cost.py --profile td3   # also the torch-profiler share of the products
+    python -m benchmarks.trainer.update_cost                 # products, then TD3 and SAC updates
+    python -m benchmarks.trainer.update_cost --profile td3   # also the torch-profiler share of the products
 """
 
 from __future__ import annotations
 
 import argparse
 import os
-import sys
 import time
-from pathlib import Path
+from collections.abc import Callable
 
-sys.path.insert(0, str(Path(__file__).resolve().parent.parent))  # this checkout's zarm_envs
+from benchmarks.trainer.speed import cpu_model
 
 IN_DIM, ACTION_DIM, BATCH = 28, 4, 256  # FetchPush: 25 observation + 3 goal; 4 action dimensions
 
 
-def per_call_ms(fn, n: int) -> float:
+def per_call_ms(fn: Callable[[], object], n: int) -> float:
     """Mean milliseconds of ``fn()`` over ``n`` calls, after 20 warm-up calls."""
     for _ in range(20):
         fn()
@@ -38,7 +37,6 @@ def main() -> None:
     parser.add_argument("--profile", nargs="*", default=[], help="algos to run under the torch profiler")
     args = parser.parse_args()
     import torch
-    from trainer_speed import cpu_model  # this folder is on sys.path when run as a script
 
     from zarm_envs.trainer import TrainConfig
     from zarm_envs.trainer.agents import make_agent

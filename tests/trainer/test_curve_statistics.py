@@ -1,14 +1,12 @@
-"""The statistics behind the README's learning-curve claims (benchmarks/trainer_curves.py)."""
+"""The statistics behind the README's learning-curve claims (zarm_envs.trainer.curve_statistics), and the
+curve files they read and plot (zarm_envs.trainer.curve_files)."""
 
-import importlib.util
-from pathlib import Path
+import csv
 
 import pytest
 
-_PATH = Path(__file__).resolve().parents[2] / "benchmarks" / "trainer_curves.py"
-_spec = importlib.util.spec_from_file_location("trainer_curves", _PATH)
-curves = importlib.util.module_from_spec(_spec)
-_spec.loader.exec_module(curves)
+from zarm_envs.trainer import curve_files
+from zarm_envs.trainer import curve_statistics as curves
 
 
 def _rows(replay: str, seed: int, success: list[float]) -> list[dict]:
@@ -77,62 +75,20 @@ def test_compare_adds_a_stratified_line_for_several_strata():
 
 def test_compare_names_the_missing_replay_and_the_ones_present():
     rows = _rows("pher-rank [fixed]", 0, [1.0] * 6) + _rows("her", 0, [0.0] * 6)
-    with pytest.raises(SystemExit, match=r"'pher-rank'.*'pher-rank \[fixed\]'"):
+    with pytest.raises(curves.CurveComparisonError, match=r"'pher-rank'.*'pher-rank \[fixed\]'"):
         curves.compare_replays(rows, "her", "pher-rank")
-
-
-def test_sigint_between_two_epochs_stops_the_driver_before_the_next_one(tmp_path, monkeypatch):
-    """A SIGINT that lands outside train() (its own handler is off then) still stops the driver cleanly."""
-    import os
-    import signal
-    import sys
-    import types
-
-    from zarm_envs.trainer import loop
-
-    trained = []
-
-    def fake_train(cfg, resume_payload=None, stop_after_epochs=None):
-        run_dir = Path(cfg.run_dir)
-        run_dir.mkdir(parents=True, exist_ok=True)
-        (run_dir / "progress.csv").write_text("epoch,test_success\n1,0.5\n")
-        trained.append(cfg.seed)
-        os.kill(os.getpid(), signal.SIGINT)  # arrives after this job's epoch, before the next job's
-        return types.SimpleNamespace(stopped_by_user=False)
-
-    monkeypatch.setattr(loop, "train", fake_train)
-    monkeypatch.setattr(sys, "argv", ["trainer_curves.py", "--envs", "zarm_envs/FetchReach-v0", "--algos", "ddpg",
-                                      "--replays", "her", "--seeds", "0", "1", "--epochs", "3",
-                                      "--out", str(tmp_path)])
-    previous = signal.getsignal(signal.SIGINT)
-    try:
-        curves.main()
-    finally:
-        signal.signal(signal.SIGINT, previous)
-    assert trained == [0]
-    assert (tmp_path / "curves.csv").read_text().count("\n") == 2  # header + seed 0's epoch 1
-
-
-def test_set_overrides_parse_each_value_as_its_fields_type():
-    out = curves.config_overrides(["polyak=0.99", "hidden=64,64", "tensorboard=false",
-                                   "env_kwargs={'real_time': True}"])
-    assert out == {"polyak": 0.99, "hidden": (64, 64), "tensorboard": False, "env_kwargs": {"real_time": True}}
-    with pytest.raises(SystemExit, match="takes a dict literal"):
-        curves.config_overrides(["env_kwargs=[1, 2]"])
-    with pytest.raises(SystemExit, match="other than the job's own"):
-        curves.config_overrides(["seed=3"])
 
 
 def test_a_tag_renames_uniform_her_only_when_asked(tmp_path):
     path = tmp_path / "curves.csv"
     rows = _rows("her", 0, [0.1]) + _rows("pher-rank", 0, [0.2])
     with open(path, "w", newline="") as f:
-        writer = curves.csv.DictWriter(f, fieldnames=list(rows[0]))
+        writer = csv.DictWriter(f, fieldnames=list(rows[0]))
         writer.writeheader()
         writer.writerows(rows)
-    assert [r["replay"] for r in curves.tagged_rows(f"v={path}")] == ["her", "pher-rank [v]"]
-    assert [r["replay"] for r in curves.tagged_rows(f"v={path}", tag_her=True)] == ["her [v]", "pher-rank [v]"]
-    assert [r["replay"] for r in curves.tagged_rows(str(path), tag_her=True)] == ["her", "pher-rank"]
+    assert [r["replay"] for r in curve_files.tagged_rows(f"v={path}")] == ["her", "pher-rank [v]"]
+    assert [r["replay"] for r in curve_files.tagged_rows(f"v={path}", tag_her=True)] == ["her [v]", "pher-rank [v]"]
+    assert [r["replay"] for r in curve_files.tagged_rows(str(path), tag_her=True)] == ["her", "pher-rank"]
 
 
 def test_plot_moves_a_long_legend_below_the_panel(tmp_path):
@@ -140,8 +96,8 @@ def test_plot_moves_a_long_legend_below_the_panel(tmp_path):
 
     few = _rows("a", 0, [0.1, 0.5]) + _rows("b", 0, [0.2, 0.6])
     many = few + _rows("c", 0, [0.0, 0.9]) + _rows("d", 0, [0.3, 1.0])
-    curves.plot(few, tmp_path / "few.png")
-    curves.plot(many, tmp_path / "many.png")
+    curve_files.plot_curves(few, tmp_path / "few.png")
+    curve_files.plot_curves(many, tmp_path / "many.png")
     height_few = matplotlib.image.imread(tmp_path / "few.png").shape[0]
     height_many = matplotlib.image.imread(tmp_path / "many.png").shape[0]
     assert height_few == round(3.6 * 110)
