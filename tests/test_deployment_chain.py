@@ -8,7 +8,7 @@ import pytest
 from calibration.result import Calibration
 from calibration.transforms import invert
 from zarm_envs.trainer import TrainConfig
-from zarm_envs.trainer.envs import make_env
+from zarm_envs.trainer.goal_env import make_env
 from zarm_envs.trainer.loop import train
 from zarm_envs.trainer.policy import load_policy
 from zarm_envs.twin import movel_to_pose
@@ -43,7 +43,7 @@ def test_camera_point_to_twin_reset_to_policy_to_movel(tmp_path):
     for _ in range(3):
         obs, _, _, _, info = env.step(policy(obs))
         position, quat = movel_to_pose(info["movel_pose"])
-        np.testing.assert_allclose(position, robot.last_target, atol=1e-9)  # the MoveL is this step's TCP target
+        np.testing.assert_allclose(position, robot.last_plan.tcp_target, atol=1e-9)  # this step's TCP target
         tool = robot.tcp_quat / np.linalg.norm(robot.tcp_quat)  # the constant is unit to 2e-9 only
         assert abs(abs(np.dot(quat, tool)) - 1.0) < 1e-12  # ... with the fixed tool-down orientation
     env.close()
