@@ -5,8 +5,8 @@
 The random-action rows replay the same seeded open-loop uniform actions on both sides: how often the cube
 moves (what HER exploration starts from) and how far the grip travels. The paired line after the table
 gives, per task, the median distance between the two sides' final grip positions over those episodes.
-The grasp rows (PickAndPlace, `benchmarks.anchor._grasp_hold`) lift the cube with the scripted controller on --episodes
-seeds and count how often it is still held after fast or random motions.
+The grasp rows (PickAndPlace, `benchmarks.anchor._grasp_hold`) lift the cube with the scripted controller on
+--episodes seeds and count how often it is still held after fast or random motions.
 
 Creates benchmarks/.anchor-venv (mujoco 3.11.0 + gymnasium-robotics 1.4.2) on first use, unless ZARM_ANCHOR_VENV
 names an existing one. Fails (exit 1) if scripted success rates differ by more than 10 points on any task that

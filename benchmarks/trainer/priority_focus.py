@@ -23,7 +23,8 @@ the share in which the object rose by more than 2 cm at some step, and the succe
 goals less than 5 cm above the object's start (a push along the table can meet them, the success threshold
 being 5 cm) and goals 5 cm or more above it (only a lift meets them; PickAndPlace only).
 
-    python -m benchmarks.trainer.priority_focus /tmp/curves_fixbeta/push_ddpg/zarm_envs_FetchPush_v0_ddpg_pher-rank_s0 \\
+    python -m benchmarks.trainer.priority_focus \\
+        /tmp/curves_fixbeta/push_ddpg/zarm_envs_FetchPush_v0_ddpg_pher-rank_s0 \\
         /tmp/curves_s1/push/zarm_envs_FetchPush_v0_ddpg_her_s1 --test-episodes 50
 """
 

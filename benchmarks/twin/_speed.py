@@ -34,7 +34,7 @@ def iteration_cost(controller, seeds: list[tuple[np.ndarray, np.ndarray, np.ndar
             t0 = time.perf_counter()
             for _ in range(calls):
                 if name == "ours_us":
-                    controller.qp_displacement("iteration", controller.collision_limit)
+                    controller.qp.displacement(configuration, "iteration", controller.collision_limit)
                 else:
                     mink.solve_ik(configuration, controller.tasks, dt, "daqp", damping=controller.settings.damping,
                                   limits=limits)

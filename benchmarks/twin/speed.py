@@ -3,14 +3,14 @@
     python -m benchmarks.twin.speed [--steps 3000] [--repeats 3] [--rounds 3] [--concurrent]
     python -m benchmarks.twin.speed --interleaved [--chunk 500] [--cycles 20]
 
-The anchor runs in its own venv (benchmarks/.anchor-venv, built on first use, or ZARM_ANCHOR_VENV). Each round runs the anchor
-FetchPush-v4 and then ours on the same machine (seeded random actions, resets included, median of the
-repeats), and the ratio is taken within the round, so load that changes between rounds cancels out. With
---concurrent, each round instead runs the anchor and one Z-Arm env at the same time, one process per core
-(a 2-core machine), so both see the same machine state; do not run anything else meanwhile. Printed: every
-round's ratios, then the median round with the IK time per step, the IK iterations per step, the IK
-residual (median and p99) over the random rollout, and the time of one IK iteration on 200 of the
-rollout's states: `mink.solve_ik` against our assembly of the same QP.
+The anchor runs in its own venv (benchmarks/.anchor-venv, built on first use, or ZARM_ANCHOR_VENV). Each round
+runs the anchor FetchPush-v4 and then ours on the same machine (seeded random actions, resets included, median
+of the repeats), and the ratio is taken within the round, so load that changes between rounds cancels out. With
+--concurrent, each round instead runs the anchor and one Z-Arm env at the same time, one process per core (a
+2-core machine), so both see the same machine state; do not run anything else meanwhile. Printed: every round's
+ratios, then the median round with the IK time per step, the IK iterations per step, the IK residual (median and
+p99) over the random rollout, and the time of one IK iteration on 200 of the rollout's states: `mink.solve_ik`
+against our assembly of the same QP.
 
 With --interleaved, two long-lived worker processes (the anchor's and ours) take turns, one chunk of
 steps at a time: anchor FetchPush-v4, then one Z-Arm env, then the anchor again before the next Z-Arm
