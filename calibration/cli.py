@@ -88,9 +88,7 @@ def _fit(args: argparse.Namespace) -> int:
 
 
 def _detect(args: argparse.Namespace) -> int:
-    import cv2
-
-    from calibration.io import read_dataset, read_image
+    from calibration.io import read_dataset, read_image, write_image
     from calibration.overlay import draw_overlay
     from calibration.pipeline import detect_dataset
     from calibration.result import load
@@ -111,7 +109,7 @@ def _detect(args: argparse.Namespace) -> int:
                                   d.detection.object_points), dataset.camera)
         image = read_image(dataset.image_path(d.row), dataset.camera, d.row.row)
         name = Path(d.row.image).stem + "_overlay.png"
-        cv2.imwrite(str(out / name), draw_overlay(image, d.detection, dataset.target, dataset.camera, T_ct))
+        write_image(out / name, draw_overlay(image, d.detection, dataset.target, dataset.camera, T_ct))
         status = f"{len(d.detection.ids)} corners" if d.detection.ok else f"dropped: {d.detection.reason}"
         n_ok += d.detection.ok
         print(f"{d.row.image}: {status}")

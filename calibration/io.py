@@ -28,7 +28,7 @@ from calibration.camera import CameraIntrinsics
 from calibration.errors import CalibrationError, DatasetError
 from calibration.targets import Target, target_from_dict
 from calibration.transforms import make_T
-from zarm_envs.atomic_write import write_text_atomic
+from zarm_envs.atomic_write import write_bytes_atomic, write_text_atomic
 from zarm_envs.rotations import matrix_to_quat_xyzw, quat_xyzw_to_matrix
 
 POSE_COLUMNS = ("x", "y", "z", "qx", "qy", "qz", "qw")
@@ -199,6 +199,16 @@ def read_image(path: Path, camera: CameraIntrinsics, row: int | None = None) -> 
     if (w, h) != (camera.width, camera.height):
         raise DatasetError(f"{path}: image is {w}x{h} but camera.yaml says {camera.width}x{camera.height}{where}")
     return image
+
+
+def write_image(path: Path, image: np.ndarray) -> Path:
+    """Write a BGR (or grey) uint8 image atomically, in the format of the path's suffix (.png, .jpg)."""
+    import cv2
+
+    ok, encoded = cv2.imencode(path.suffix, image)
+    if not ok:
+        raise ValueError(f"cannot encode an image of shape {image.shape} as {path.suffix!r} for {path}")
+    return write_bytes_atomic(path, encoded.tobytes())
 
 
 def flange_poses(dataset: Dataset, fk: Callable[[np.ndarray], np.ndarray] | None = None) -> list[np.ndarray]:

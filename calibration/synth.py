@@ -29,7 +29,7 @@ from calibration.kinematics import solve_flange_ik
 from calibration.simulate import PLAN_SHRINK, planned_target_pose, random_mounts, random_target_pose
 from calibration.targets import Target
 from calibration.transforms import invert, make_T, transform_points
-from zarm_envs.atomic_write import write_bytes_atomic, write_text_atomic
+from zarm_envs.atomic_write import write_text_atomic
 from zarm_envs.rotations import matrix_to_quat_wxyz
 from zarm_envs.twin import FLANGE_SITE, JOINT_NAMES, CameraDescription, ForwardKinematics, robot_model_path
 from zarm_envs.twin.camera import OPENCV_TO_MUJOCO
@@ -273,7 +273,7 @@ def write_synthetic_dataset(out: str | Path, target_kind: str = "apriltag", n_vi
     """
     import yaml
 
-    from calibration.io import write_dataset_files
+    from calibration.io import write_dataset_files, write_image
     from calibration.output import transform_dict
 
     out = Path(out)
@@ -283,9 +283,7 @@ def write_synthetic_dataset(out: str | Path, target_kind: str = "apriltag", n_vi
     rows = []
     for i, v in enumerate(views):
         name = f"images/view_{i:02d}.png"
-        ok, png = cv2.imencode(".png", v.image)
-        assert ok
-        write_bytes_atomic(out / name, png.tobytes())
+        write_image(out / name, v.image)
         rows.append({"image": name, "T_base_flange": None if joints_only else v.T_base_flange, "q": v.q})
     write_dataset_files(out, camera, target, rows)
     truth = {"T_base_camera": transform_dict(T_base_camera), "T_flange_target": transform_dict(T_flange_target),
