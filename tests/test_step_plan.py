@@ -42,9 +42,6 @@ def test_each_step_executes_its_plan_from_where_the_last_one_ended() -> None:
         np.testing.assert_array_equal(info["tcp_target_pos"], plan.tcp_target)
         assert info["ik_residual"] == plan.ik.position_error
         previous_target = plan.joint_target
-    held = robot.last_plan.held()
-    robot.execute(env.model, data, held, env.n_substeps)
-    np.testing.assert_array_equal(data.ctrl[robot._position_ctrl], held.joint_target)
 
 
 def test_a_plan_checks_its_shapes() -> None:

@@ -17,7 +17,7 @@ SERVO_PERIOD_SUBSTEPS = 2
 """Physics substeps per streamed joint set-point (4 ms; the controller streams ServoJ set-points every 8 ms)."""
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)  # eq=False: plans hold arrays, compare their fields
 class StepPlan:
     """One control step as IK planned it, for `ZArmS622.execute` to stream to the servos.
 
@@ -39,10 +39,6 @@ class StepPlan:
         if self.joint_start.shape != (6,) or self.joint_target.shape != (6,) or self.tcp_target.shape != (3,):
             raise ValueError(f"a StepPlan needs 6 joint start and target positions and a 3D TCP target, got shapes "
                              f"{self.joint_start.shape}, {self.joint_target.shape} and {self.tcp_target.shape}")
-
-    def held(self) -> StepPlan:
-        """A plan that holds this plan's joint target for another step (the fingers' set-point unchanged)."""
-        return StepPlan(self.joint_target, self.joint_target, None, self.ik, self.tcp_target)
 
 
 class ServoSetpoints(NamedTuple):
