@@ -2,8 +2,8 @@
 
     python -m benchmarks.anchor._rollouts --side ours [--tasks reach push slide pick_and_place] [--episodes 100]
 
-Tasks without a scripted controller in `zarm_envs.scripted.POLICIES` (Slide, so far) get the reset and
-random-action statistics only.
+A task without a scripted controller in `zarm_envs.scripted.POLICIES` gets the reset and random-action
+statistics only.
 """
 
 from __future__ import annotations

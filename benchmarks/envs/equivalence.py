@@ -10,7 +10,8 @@ The grasp rows (PickAndPlace, `benchmarks.anchor._grasp_hold`) lift the cube wit
 
 Creates benchmarks/.anchor-venv (mujoco 3.11.0 + gymnasium-robotics 1.4.2) on first use, unless ZARM_ANCHOR_VENV
 names an existing one. Fails (exit 1) if scripted success rates differ by more than 10 points on any task that
-has a scripted controller (Slide has none: its rows are the reset and random-action statistics).
+has a scripted controller in `zarm_envs.scripted.POLICIES` (a task without one gets only the reset and
+random-action rows).
 """
 
 from __future__ import annotations
