@@ -16,7 +16,9 @@ from zarm_envs._paths import asset_path
 from zarm_envs.envs.zarm import WORKSPACE_HIGH, WORKSPACE_LOW
 from zarm_envs.robots.zarm_s622 import HOME, TCP_DOWN_QUAT, ZArmS622
 from zarm_envs.scripted import policy_for
-from zarm_envs.twin.pose import movel_to_pose, pose_to_movel, zyx_deg_to_matrix
+from zarm_envs.rotations import zyx_deg_to_matrix
+from zarm_envs.twin import CameraDescription
+from zarm_envs.twin.pose import movel_to_pose, pose_to_movel
 
 ZARM_IDS = ["ZArmReach-v0", "ZArmPush-v0", "ZArmPickAndPlace-v0"]
 
@@ -233,9 +235,8 @@ def test_real_time_mode_holds_the_rated_joint_speeds():
     assert info["joint_speed_ratio"] > 1.0  # a full 5 cm step outruns the arm here; MoveL semantics reach it
 
 
-def test_calibration_file_places_the_rgbd_camera(tmp_path):
-    yaml = pytest.importorskip("yaml")
-    pytest.importorskip("calibration")
+def test_camera_file_places_the_rgbd_camera(tmp_path):
+    """A camera description file (what `zarm-calibrate fit` writes as twin_camera.json) places `rgbd`."""
     # Camera 0.9 m from the task centre, looking at it (OpenCV optical frame: z forward, y down).
     eye, centre = np.array([-0.30, -0.85, 0.45]), np.array([-0.30, 0.0, 0.0])
     z = (centre - eye) / np.linalg.norm(centre - eye)
@@ -244,13 +245,8 @@ def test_calibration_file_places_the_rgbd_camera(tmp_path):
     T = np.eye(4)
     T[:3, :3], T[:3, 3] = np.column_stack([x, np.cross(z, x), z]), eye
     K = [[600.0, 0, 330.5], [0, 600.0, 236.0], [0, 0, 1]]
-    content = {
-        "T_base_camera": {"matrix": T.tolist()}, "T_flange_target": {"matrix": np.eye(4).tolist()},
-        "camera": {"width": 640, "height": 480, "K": K, "D": [0, 0, 0, 0, 0]},
-    }
-    path = tmp_path / "calibration.yaml"
-    path.write_text(yaml.safe_dump(content))
-    env = make("ZArmReach-v0", calibration=str(path), render_mode="rgb_array", camera_name="rgbd",
+    path = CameraDescription.from_opencv(T, np.array(K), 640, 480).save(tmp_path / "twin_camera.json")
+    env = make("ZArmReach-v0", camera=str(path), render_mode="rgb_array", camera_name="rgbd",
                width=640, height=480)
     env.reset(seed=0)
     m, d = env.unwrapped.model, env.unwrapped.data

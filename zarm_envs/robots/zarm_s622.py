@@ -17,13 +17,12 @@ from zarm_envs.core import GripperSensors, Robot
 from zarm_envs.ik import CartesianController, IKSettings
 from zarm_envs.robots.step_plan import StepPlan, linear_ramp
 from zarm_envs.scene import TabletopScene
+from zarm_envs.twin.kinematics import HOME
 from zarm_envs.twin.pose import pose_to_movel
 
 ARM = "zarm_s622"
 GRIPPER = "z_efg_100"
 ARM_JOINTS = tuple(f"{ARM}/joint{i}" for i in range(1, 7))
-HOME = np.radians([0.0, -90.0, 90.0, -90.0, -90.0, 0.0])
-"""The `home` keyframe [rad]: tool axis down, flange at (-0.342, -0.102, 0.320) m."""
 MAX_JOINT_SPEEDS = (3.15, 3.15, 3.15, 3.2, 3.2, 3.2)
 """Joint speed limits [rad/s] (inferred from the FAIRINO FR3)."""
 TCP_DOWN_QUAT = np.array([0.0, np.sqrt(0.5), np.sqrt(0.5), 0.0])
