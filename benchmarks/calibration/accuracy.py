@@ -46,12 +46,14 @@ import numpy as np
 from calibration.bounds import camera_error_samples, crlb_covariance
 from calibration.closed_form import ALL_METHODS, closed_form
 from calibration.errors import SolverError
+from calibration.kinematics import solve_flange_ik
 from calibration.problem import View
 from calibration.simulate import DEFAULT_CAMERA, Scenario, corner_views, planned_scenario, random_scenario
 from calibration.solver import FitOptions, fit, solve_pnp
 from calibration.targets import AprilTagTarget, CharucoTarget
 from calibration.transforms import invert, transform_error
 from zarm_envs.atomic_write import write_text_atomic
+from zarm_envs.twin import ForwardKinematics
 
 TARGETS = {
     "AprilTag tag36h11, 80 mm": AprilTagTarget("tag36h11", 0, 0.08),
@@ -68,10 +70,8 @@ _FK = None
 def _reachable(T_base_flange: np.ndarray) -> bool:
     global _FK
     if _FK is None:
-        from calibration.kinematics import ForwardKinematics
-
         _FK = ForwardKinematics()
-    return _FK.solve_ik(T_base_flange, tries=4) is not None
+    return solve_flange_ik(_FK, T_base_flange, tries=4) is not None
 
 
 def scenario_for(geometry: str, rng: np.random.Generator, target, camera) -> Scenario:
