@@ -1,6 +1,6 @@
 """Seeded synthetic eye-to-hand scenarios (no renderer): camera and target mounts, flange poses, corners.
 
-Used by the tests and `benchmarks/calibration_accuracy.py`. The camera looks at the Z-Arm workspace from
+Used by the tests and `python -m benchmarks.calibration.accuracy`. The camera looks at the Z-Arm workspace from
 about `distance_m`; each view puts the target at a random depth and image position, tilted up to
 `max_tilt_deg` towards the camera and spun about its normal, so every corner stays inside the image.
 """

@@ -95,7 +95,7 @@ def test_scripted_controller_solves_the_task(env_id, minimum):
 
 def test_grasped_cube_stays_in_the_hand_at_full_speed():
     """Once lifted, the cube must survive full-speed reversals: a weaker grasp would make PickAndPlace harder
-    to learn than Fetch's (benchmarks/equivalence.py compares the two sides on 100 seeds)."""
+    to learn than Fetch's (`python -m benchmarks.envs.equivalence` compares the two sides on 100 seeds)."""
     env, policy = make("zarm_envs/FetchPickAndPlace-v0"), policy_for("zarm_envs/FetchPickAndPlace-v0")
     for seed in range(6):
         obs, _ = env.reset(seed=seed)

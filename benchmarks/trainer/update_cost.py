@@ -1,6 +1,6 @@
 """Where an update's time goes on this CPU: one 256x256x256 product (fp32, bf16), and one gradient update.
 
-The README's "FLOP-bound" figures come from here. One torch thread unless --threads; random batches of 256,
+The "FLOP-bound" figures of docs/training.md come from here. One torch thread unless --threads; random batches of 256,
 the default 3 x 256 nets, FetchPush-sized inputs (25 observation + 3 goal dimensions, 4 action dimensions).
 
     python -m benchmarks.trainer.update_cost                 # products, then TD3 and SAC updates

@@ -1,4 +1,4 @@
-"""Z-Arm twin figures quoted in the README: scripted success, 5 cm step tracking, joint-speed demand.
+"""Z-Arm twin figures quoted in docs/twin.md: scripted success, 5 cm step tracking, joint-speed demand.
 
     python -m benchmarks.twin.tracking [--episodes 100] [--steps 200]
 

@@ -75,7 +75,7 @@ def test_noisy_renders_are_within_the_reported_expected_error(tmp_path):
 @pytest.mark.parametrize("seed", [0, 1, 2, 3])
 def test_board_at_the_default_noise_with_the_view_plan_is_within_1mm_and_0p1deg(tmp_path, seed):
     """`synth` at its default 0.5 px with the default view plan (grid), then `fit` (seeds 0-11: 11 of 12 pass;
-    seed 7 is 1.05 mm off, the single AprilTag passes in 9 of 12: its expected error is ~1 mm, see README)."""
+    seed 7 is 1.05 mm off, the single AprilTag passes in 9 of 12: its expected error is ~1 mm, see docs/calibration.md)."""
     folder = tmp_path / "board"
     assert main(["synth", str(folder), "--views", "15", "--target", "charuco", "--seed", str(seed)]) == 0
     assert main(["fit", str(folder), "-o", str(folder / "c.yaml"), "--no-holdout"]) == 0
