@@ -11,8 +11,8 @@ from tests.trainer.test_replay import T, filled_replay, sparse_reward
 from zarm_envs.trainer.agents import make_agent
 from zarm_envs.trainer.config import TrainConfig
 from zarm_envs.trainer.errors import ReplayError
-from zarm_envs.trainer.loop import train
 from zarm_envs.trainer.hindsight import HindsightRelabeller
+from zarm_envs.trainer.loop import train
 
 GAMMA = 0.9
 
@@ -28,7 +28,8 @@ def hand_return(replay, ep: int, t: int, goal: np.ndarray, n: int) -> tuple[floa
 def test_n_step_rewards_next_state_and_discount_match_a_loop_over_the_episode(n):
     replay = filled_replay(3)
     idx = np.random.default_rng(0).integers(0, replay.n_transitions, size=3000)
-    b = HindsightRelabeller(replay, sparse_reward, "future", k=4, n_step=n, gamma=GAMMA).batch(idx, np.random.default_rng(1))
+    relabeller = HindsightRelabeller(replay, sparse_reward, "future", k=4, n_step=n, gamma=GAMMA)
+    b = relabeller.batch(idx, np.random.default_rng(1))
     ep, t = np.divmod(idx, T)
     expected = np.array([hand_return(replay, e, s, g, n) for e, s, g in zip(ep, t, b.goal, strict=True)])
     np.testing.assert_allclose(b.reward, expected[:, 0], rtol=1e-6, atol=1e-6)
@@ -47,8 +48,10 @@ def test_one_step_is_the_plain_batch_draw_for_draw_and_n_step_draws_the_same_goa
     replay = filled_replay(3)
     idx = np.random.default_rng(0).integers(0, replay.n_transitions, size=5000)
     plain = HindsightRelabeller(replay, sparse_reward, "future", k=4).batch(idx, np.random.default_rng(1))
-    one = HindsightRelabeller(replay, sparse_reward, "future", k=4, n_step=1, gamma=GAMMA).batch(idx, np.random.default_rng(1))
-    three = HindsightRelabeller(replay, sparse_reward, "future", k=4, n_step=3, gamma=GAMMA).batch(idx, np.random.default_rng(1))
+    one = HindsightRelabeller(replay, sparse_reward, "future", k=4, n_step=1, gamma=GAMMA).batch(
+        idx, np.random.default_rng(1))
+    three = HindsightRelabeller(replay, sparse_reward, "future", k=4, n_step=3, gamma=GAMMA).batch(
+        idx, np.random.default_rng(1))
     assert plain.discount is None and one.discount is None
     for name in ("goal", "reward", "next_obs", "future_t"):
         np.testing.assert_array_equal(getattr(one, name), getattr(plain, name))

@@ -4,12 +4,12 @@ import numpy as np
 import pytest
 
 from tests.trainer._small import small_config
+from zarm_envs.trainer.agent_policy import collect_episode
 from zarm_envs.trainer.agents import make_agent
 from zarm_envs.trainer.config import TrainConfig
 from zarm_envs.trainer.errors import ConfigError
-from zarm_envs.trainer.agent_policy import collect_episode
-from zarm_envs.trainer.run_state import build_run
 from zarm_envs.trainer.noise import colored_gaussian
+from zarm_envs.trainer.run_state import build_run
 
 
 @pytest.mark.parametrize("n_steps", [50, 51])

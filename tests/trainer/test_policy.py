@@ -4,12 +4,12 @@ import numpy as np
 import pytest
 
 from zarm_envs.trainer import ConfigError, checkpoint
+from zarm_envs.trainer.agent_policy import collect_episode
 from zarm_envs.trainer.evaluate import evaluate_checkpoint
 from zarm_envs.trainer.goal_env import EVAL_STREAM, seed_for
-from zarm_envs.trainer.agent_policy import collect_episode
 from zarm_envs.trainer.loop import train
-from zarm_envs.trainer.run_state import build_run, restore
 from zarm_envs.trainer.policy import load_policy
+from zarm_envs.trainer.run_state import build_run, restore
 
 from ._small import small_config
 

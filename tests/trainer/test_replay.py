@@ -3,10 +3,10 @@
 import numpy as np
 import pytest
 
-from zarm_envs.trainer.errors import ReplayError
-from zarm_envs.trainer.normalizer import Normalizer
 from zarm_envs.trainer.episode_buffer import EpisodeBuffer
+from zarm_envs.trainer.errors import ReplayError
 from zarm_envs.trainer.hindsight import HindsightRelabeller
+from zarm_envs.trainer.normalizer import Normalizer
 
 T = 5
 

@@ -14,7 +14,8 @@ from zarm_envs.trainer.hindsight import HindsightRelabeller
 def test_only_samples_relabelled_with_the_next_achieved_goal_are_terminal():
     replay = filled_replay(3)
     idx = np.random.default_rng(0).integers(0, replay.n_transitions, size=20000)
-    b = HindsightRelabeller(replay, sparse_reward, "future", k=4, next_goal_terminal=True).batch(idx, np.random.default_rng(1))
+    relabeller = HindsightRelabeller(replay, sparse_reward, "future", k=4, next_goal_terminal=True)
+    b = relabeller.batch(idx, np.random.default_rng(1))
     t = idx % T
     expected = b.relabelled & (b.future_t == t + 1)
     np.testing.assert_array_equal(b.terminal, expected.astype(np.float32))

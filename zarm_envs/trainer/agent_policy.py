@@ -66,7 +66,8 @@ def collect_episode(run: Run, env: gym.Env, seed: int, explore: bool) -> tuple[d
     return arrays, episode.success
 
 
-def mean_test_success(run: Run, env: gym.Env, n_episodes: int, first_seed_index: int, stream: int = TEST_STREAM) -> float:
+def mean_test_success(run: Run, env: gym.Env, n_episodes: int, first_seed_index: int,
+                      stream: int = TEST_STREAM) -> float:
     """Mean final success of ``n_episodes`` deterministic episodes (reset seeds from the given stream)."""
     if n_episodes == 0:
         return float("nan")

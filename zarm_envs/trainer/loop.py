@@ -199,9 +199,10 @@ def train(cfg: TrainConfig, resume_payload: dict[str, Any] | None = None,
                     p.wall_s = wall_clock()
                     cycles_this_call += 1
                     totals = p.epoch_totals
+                    busy_s = max(totals.rollout_s + totals.update_s, 1e-9)
                     console.cycle_done(p.history[-1]["test_success"] if p.history else float("nan"),
                                        totals.train_success / totals.episodes,
-                                       run.spec.horizon * totals.episodes / max(totals.rollout_s + totals.update_s, 1e-9))
+                                       run.spec.horizon * totals.episodes / busy_s)
                     if stop.requested or (stop_after_cycles is not None and cycles_this_call >= stop_after_cycles):
                         checkpoint.save(ckpt_path, checkpoint_payload(run))
                         return stopped(f"stopped after epoch {p.epoch} and {p.cycle} cycles of epoch {p.epoch + 1}; "

@@ -11,7 +11,6 @@ import torch
 from torch import nn
 
 
-
 @dataclass(frozen=True)
 class AgentParams:
     """What every agent needs (each algorithm's params add their own fields)."""
