@@ -217,7 +217,8 @@ def main() -> None:
     from zarm_envs.trainer import TrainConfig
     from zarm_envs.trainer.config import preset_values
     from zarm_envs.trainer.errors import ConfigError
-    from zarm_envs.trainer.loop import config_for_resume, train
+    from zarm_envs.trainer.loop import train
+    from zarm_envs.trainer.run_state import config_for_resume
 
     try:
         overrides = (preset_values(args.preset) if args.preset else {}) | config_overrides(args.set)

@@ -18,9 +18,10 @@ import time
 
 import numpy as np
 
+from zarm_envs.trainer.agent_policy import collect_episode
 from zarm_envs.trainer.config import TrainConfig
-from zarm_envs.trainer.envs import seed_for
-from zarm_envs.trainer.loop import TRAIN_STREAM, build_run, rollout
+from zarm_envs.trainer.goal_env import TRAIN_STREAM, seed_for
+from zarm_envs.trainer.run_state import build_run
 
 DEFAULT_SETTINGS = ("0:0.2:0.3", "1:0.2:0.3", "2:0.2:0.3", "0:0.3:0.3", "2:0.3:0.3", "0:0.5:0.3", "2:0.5:0.3",
                     "0:0.2:0.5", "2:0.3:0.5")
@@ -37,7 +38,7 @@ def moved_shares(env_id: str, beta: float, noise_eps: float, random_eps: float, 
         run = build_run(cfg)
         moved = raised = 0
         for i in range(episodes):
-            episode, _ = rollout(run, run.env, seed_for(seed, TRAIN_STREAM, i), explore=True)
+            episode, _ = collect_episode(run, run.env, seed_for(seed, TRAIN_STREAM, i), explore=True)
             start, end = episode["ag"][0], episode["ag"][-1]
             moved += np.linalg.norm(end - start) > 0.01
             raised += bool(np.max(episode["ag"][:, 2]) - start[2] > 0.02)

@@ -42,7 +42,7 @@ FULL_SPEED = 0.9  # a step whose largest |action| component (x, y, z) is at leas
 
 def sampling_probability(payload: dict, n_transitions: int) -> tuple[np.ndarray, np.ndarray | None]:
     """P(i) of every filled transition index 0..n-1 under the run's prioritizer, and the priorities (or None)."""
-    cfg, state = payload["config"], payload["prioritizer"]
+    cfg, state = payload["config"], payload["replay"]["priorities"]
     if cfg["replay"] == "her":
         return np.full(n_transitions, 1.0 / n_transitions), None
     alpha = 0.6 if cfg["alpha"] < 0 else cfg["alpha"]
@@ -59,7 +59,7 @@ def sampling_probability(payload: dict, n_transitions: int) -> tuple[np.ndarray,
 
 def focus_report(payload: dict, move_mm: float, episode_cm: float) -> dict:
     """The figures of one loaded checkpoint (see the module docstring)."""
-    replay = payload["replay"]
+    replay = payload["replay"]["episodes"]
     ag = np.asarray(replay["ag"], dtype=np.float64)  # (E, T + 1, goal_dim)
     n_ep, horizon = ag.shape[0], ag.shape[1] - 1
     n = n_ep * horizon
@@ -97,20 +97,21 @@ def test_behaviour(payload: dict, n_episodes: int, episode_cm: float, test_env: 
     import torch
 
     from zarm_envs.trainer.config import config_from_dict
-    from zarm_envs.trainer.envs import seed_for
-    from zarm_envs.trainer.loop import TEST_STREAM, build_run, restore, rollout
+    from zarm_envs.trainer.agent_policy import collect_episode
+    from zarm_envs.trainer.goal_env import TEST_STREAM, seed_for
+    from zarm_envs.trainer.run_state import build_run, restore
 
     torch.set_num_threads(1)
     cfg = config_from_dict({**payload["config"], "tensorboard": False, "progress_bar": False})
     run = build_run(cfg)
     restore(run, payload)
     if test_env is not None:
-        from zarm_envs.trainer.envs import make_env
+        from zarm_envs.trainer.goal_env import make_env
 
         run.test_env = make_env(test_env, **cfg.env_kwargs)
     moved, success, met, raised, high_goal, carried, lost, held_actions = [], [], [], [], [], [], [], []
     for i in range(n_episodes):
-        episode, ok = rollout(run, run.test_env, seed_for(cfg.seed, TEST_STREAM, 10_000 + i), explore=False)
+        episode, ok = collect_episode(run, run.test_env, seed_for(cfg.seed, TEST_STREAM, 10_000 + i), explore=False)
         ag, goal = episode["ag"], episode["g"][0]
         moved.append(np.linalg.norm(ag[-1] - ag[0]) > episode_cm * 1e-2)
         met.append(np.linalg.norm(ag[0] - goal) < 0.05)
