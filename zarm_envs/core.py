@@ -13,7 +13,7 @@ from gymnasium.utils import EzPickle
 
 from zarm_envs.errors import InvalidActionError, InvalidOptionError, SimulationUnstableError
 from zarm_envs.observation import ObservationBuilder, Part, sensor, sensors
-from zarm_envs.rendering import SceneRenderer
+from zarm_envs.rendering import RENDER_MODES, RenderSettings, SceneRenderer
 from zarm_envs.scene import TabletopScene
 
 ACTION_SCALE = 0.05
@@ -169,25 +169,15 @@ class RobotTaskEnv(gym.Env, EzPickle):
     PickAndPlace does); velocities are multiplied by the control step dt.
     """
 
-    metadata: ClassVar[dict[str, Any]] = {"render_modes": ["human", "rgb_array", "depth_array"], "render_fps": 25}
+    metadata: ClassVar[dict[str, Any]] = {"render_modes": list(RENDER_MODES), "render_fps": 25}
 
     def __init__(
-        self,
-        robot: Robot,
-        task: Task,
-        scene: TabletopScene,
-        n_substeps: int = 20,
-        render_mode: str | None = None,
-        width: int = 480,
-        height: int = 480,
-        camera_name: str | None = None,
-        camera_id: int | None = None,
+        self, robot: Robot, task: Task, scene: TabletopScene, n_substeps: int = 20,
+        render: RenderSettings = RenderSettings(),  # noqa: B008  (frozen dataclass: a shared default is safe)
     ) -> None:
-        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
-            raise ValueError(f"render_mode must be one of {self.metadata['render_modes']}, got {render_mode!r}")
         self.robot, self.task, self.scene = robot, task, scene
         self.n_substeps = n_substeps
-        self.render_mode = render_mode
+        self.render_mode = render.render_mode
 
         robot.attach(scene, block_gripper=not task.uses_gripper)
         task.attach(scene)
@@ -220,7 +210,7 @@ class RobotTaskEnv(gym.Env, EzPickle):
                 "desired_goal": gym.spaces.Box(-bound, bound, shape=(3,), dtype=np.float64),
             }
         )
-        self._renderer = SceneRenderer(self.model, self.data, render_mode, width, height, camera_name, camera_id)
+        self._renderer = SceneRenderer(self.model, self.data, render)
 
     # ----------------------------------------------------------------- Gymnasium API
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):

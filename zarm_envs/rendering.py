@@ -3,11 +3,38 @@
 from __future__ import annotations
 
 import os
+from dataclasses import dataclass
 
 import mujoco
 import numpy as np
 
 from zarm_envs.errors import RenderError
+
+RENDER_MODES = ("human", "rgb_array", "depth_array")
+
+
+@dataclass(frozen=True)
+class RenderSettings:
+    """How an env renders.
+
+    Attributes:
+        render_mode: None, "rgb_array", "depth_array" or "human".
+        width, height: image size [px] for the array render modes.
+        camera_name: a scene camera ("overview" by default), or
+        camera_id: a camera index (-1 is MuJoCo's free camera).
+    """
+
+    render_mode: str | None = None
+    width: int = 480
+    height: int = 480
+    camera_name: str | None = None
+    camera_id: int | None = None
+
+    def __post_init__(self) -> None:
+        if self.render_mode is not None and self.render_mode not in RENDER_MODES:
+            raise ValueError(f"render_mode must be one of {list(RENDER_MODES)}, got {self.render_mode!r}")
+        if self.camera_name is not None and self.camera_id is not None:
+            raise ValueError("give camera_name or camera_id, not both")
 
 
 class SceneRenderer:
@@ -17,20 +44,10 @@ class SceneRenderer:
     float32 distances along the optical axis in metres; `human` opens `mujoco.viewer` (needs a display).
     """
 
-    def __init__(
-        self,
-        model: mujoco.MjModel,
-        data: mujoco.MjData,
-        render_mode: str | None,
-        width: int,
-        height: int,
-        camera_name: str | None,
-        camera_id: int | None,
-    ) -> None:
+    def __init__(self, model: mujoco.MjModel, data: mujoco.MjData, settings: RenderSettings) -> None:
+        render_mode, camera_name, camera_id = settings.render_mode, settings.camera_name, settings.camera_id
         self.model, self.data, self.render_mode = model, data, render_mode
-        self.width, self.height = int(width), int(height)
-        if camera_name is not None and camera_id is not None:
-            raise ValueError("give camera_name or camera_id, not both")
+        self.width, self.height = int(settings.width), int(settings.height)
         names = [model.camera(i).name for i in range(model.ncam)]
         if camera_name is None and camera_id is None:
             camera_name = "overview" if "overview" in names else None

@@ -11,6 +11,7 @@ from typing import Any, ClassVar
 from gymnasium.utils import EzPickle
 
 from zarm_envs.core import Robot, RobotTaskEnv, Task
+from zarm_envs.rendering import RenderSettings
 from zarm_envs.scene import Table, TabletopScene
 
 
@@ -57,6 +58,7 @@ class TabletopEnv(RobotTaskEnv):
         camera_id: int | None = None,
         **robot_options: Any,
     ) -> None:
+        render = RenderSettings(render_mode, width, height, camera_name, camera_id)  # checked before building
         if task not in self.TASKS:
             raise ValueError(f"unknown task {task!r}; choose one of {sorted(self.TASKS)}")
         accepted = set(inspect.signature(self.compose).parameters) - {"setup", "scene"}
@@ -67,8 +69,7 @@ class TabletopEnv(RobotTaskEnv):
                           height=height, camera_name=camera_name, camera_id=camera_id, **robot_options)
         setup = self.TASKS[task]
         robot, scene = self.compose(setup, TabletopScene(setup.table), **robot_options)
-        super().__init__(robot=robot, task=setup.make_task(reward_type), scene=scene, render_mode=render_mode,
-                         width=width, height=height, camera_name=camera_name, camera_id=camera_id)
+        super().__init__(robot=robot, task=setup.make_task(reward_type), scene=scene, render=render)
 
     @abstractmethod
     def compose(self, setup: TaskSetup, scene: TabletopScene, **robot_options: Any) -> tuple[Robot, TabletopScene]:
