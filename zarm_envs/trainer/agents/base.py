@@ -2,13 +2,16 @@
 
 from __future__ import annotations
 
+import copy
 from abc import ABC, abstractmethod
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 import torch
 from torch import nn
+
+from zarm_envs.trainer.networks import Critic
 
 
 @dataclass(frozen=True)
@@ -149,6 +152,25 @@ class Agent(ABC):
 def adam(params, lr: float) -> torch.optim.Optimizer:
     """Adam with the fused kernel (several times faster than the default per-tensor loop on CPU)."""
     return torch.optim.Adam(params, lr=lr, fused=True)
+
+
+class TwinCritics(NamedTuple):
+    """Two critics, their targets and one Adam over both (clipped double Q: TD3, SAC)."""
+
+    critic1: Critic
+    critic2: Critic
+    critic1_target: Critic
+    critic2_target: Critic
+    optimizer: torch.optim.Optimizer
+
+
+def twin_critics(in_dim: int, action_dim: int, max_action: float, params: AgentParams,
+                 device: torch.device) -> TwinCritics:
+    """Build `TwinCritics` (critic1's weights are drawn first, then critic2's)."""
+    critic1 = Critic(in_dim, action_dim, params.hidden, max_action, params.init).to(device)
+    critic2 = Critic(in_dim, action_dim, params.hidden, max_action, params.init).to(device)
+    optimizer = adam(list(critic1.parameters()) + list(critic2.parameters()), lr=params.lr_critic)
+    return TwinCritics(critic1, critic2, copy.deepcopy(critic1), copy.deepcopy(critic2), optimizer)
 
 
 def frozen(module: nn.Module):

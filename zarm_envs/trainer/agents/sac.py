@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import copy
 import math
 from dataclasses import dataclass
 from typing import Any
@@ -11,8 +10,8 @@ import numpy as np
 import torch
 from torch import nn
 
-from zarm_envs.trainer.agents.base import Agent, AgentParams, adam, frozen
-from zarm_envs.trainer.networks import Critic, GaussianActor
+from zarm_envs.trainer.agents.base import Agent, AgentParams, adam, frozen, twin_critics
+from zarm_envs.trainer.networks import GaussianActor
 
 
 @dataclass(frozen=True)
@@ -35,13 +34,9 @@ class SAC(Agent):
         super().__init__(in_dim, action_dim, max_action, params)
         p = params
         self.actor = GaussianActor(in_dim, action_dim, p.hidden, max_action, p.init).to(self.device)
-        self.critic1 = Critic(in_dim, action_dim, p.hidden, max_action, p.init).to(self.device)
-        self.critic2 = Critic(in_dim, action_dim, p.hidden, max_action, p.init).to(self.device)
-        self.critic1_target = copy.deepcopy(self.critic1)
-        self.critic2_target = copy.deepcopy(self.critic2)
+        self.critic1, self.critic2, self.critic1_target, self.critic2_target, self.critic_opt = twin_critics(
+            in_dim, action_dim, max_action, p, self.device)
         self.actor_opt = adam(self.actor.parameters(), lr=p.lr_actor)
-        critic_params = list(self.critic1.parameters()) + list(self.critic2.parameters())
-        self.critic_opt = adam(critic_params, lr=p.lr_critic)
         self.tune_alpha = p.alpha <= 0
         self.target_entropy = -float(action_dim)
         start = 0.02 if self.tune_alpha else p.alpha

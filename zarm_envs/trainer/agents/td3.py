@@ -10,9 +10,9 @@ import numpy as np
 import torch
 from torch import nn
 
-from zarm_envs.trainer.agents.base import Agent, adam, frozen
+from zarm_envs.trainer.agents.base import Agent, adam, frozen, twin_critics
 from zarm_envs.trainer.agents.ddpg import DDPGParams
-from zarm_envs.trainer.networks import Critic, DeterministicActor
+from zarm_envs.trainer.networks import DeterministicActor
 
 
 @dataclass(frozen=True)
@@ -36,14 +36,10 @@ class TD3(Agent):
         super().__init__(in_dim, action_dim, max_action, params)
         p = params
         self.actor = DeterministicActor(in_dim, action_dim, p.hidden, max_action, p.init).to(self.device)
-        self.critic1 = Critic(in_dim, action_dim, p.hidden, max_action, p.init).to(self.device)
-        self.critic2 = Critic(in_dim, action_dim, p.hidden, max_action, p.init).to(self.device)
+        self.critic1, self.critic2, self.critic1_target, self.critic2_target, self.critic_opt = twin_critics(
+            in_dim, action_dim, max_action, p, self.device)
         self.actor_target = copy.deepcopy(self.actor)
-        self.critic1_target = copy.deepcopy(self.critic1)
-        self.critic2_target = copy.deepcopy(self.critic2)
         self.actor_opt = adam(self.actor.parameters(), lr=p.lr_actor)
-        critic_params = list(self.critic1.parameters()) + list(self.critic2.parameters())
-        self.critic_opt = adam(critic_params, lr=p.lr_critic)
         self._last_actor_loss = 0.0
 
     def act(self, x: np.ndarray, explore: bool, rng: np.random.Generator,
