@@ -111,6 +111,7 @@ class ObjectTask(Task):
     def bind(self, model: mujoco.MjModel, data: mujoco.MjData) -> None:
         joint = model.joint(f"{self.table_object.prefix}/{_FREE_JOINT}/")  # TabletopScene.frame_joint_name
         self._qpos = int(joint.qposadr[0])
+        self._qvel = int(joint.dofadr[0])
 
     def after_settle(self, model: mujoco.MjModel, data: mujoco.MjData) -> None:
         self.rest_height = float(data.qpos[self._qpos + 2])
