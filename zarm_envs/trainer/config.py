@@ -39,12 +39,13 @@ PRESETS: dict[str, dict[str, Any]] = {
 win. ``drlib``: the settings of DRLib's single-worker HER-TD3 that differ from our defaults (next-goal
 relabels terminal, per-update polyak 0.995, a buffer of the last 4,080 episodes, critic lr 2e-3, 400-300
 Glorot-initialised MLPs); on PickAndPlace TD3 PHER-rank converges at epochs 176, 187 and 178 (three seeds) and
-HER at 226 and 217 (a third seed not by 189), where the defaults did not by 360 (trainer README)."""
+HER at 226 and 217 (a third seed not by 189), where the defaults did not by 360
+(docs/studies/pickandplace-td3-drlib-recipe.md)."""
 
 
 @dataclass
 class TrainConfig:
-    """Everything that defines a run. Defaults follow OpenAI baselines' HER (see the trainer README)."""
+    """Everything that defines a run. Defaults follow OpenAI baselines' HER (docs/training.md)."""
 
     env: str = "zarm_envs/FetchReach-v0"
     """Gymnasium goal-env id; `module:Id` imports `module` first (e.g. `gymnasium_robotics:FetchPush-v4`)."""

@@ -1,7 +1,7 @@
 """The declared convergence criterion: a trailing moving average of the test success that reaches a level and holds.
 
 One place for it, so that ``zarm-train``'s epoch messages, ``curve.png`` and the learning-curve benchmark
-(``benchmarks/trainer_curves.py``) all read a curve the same way. With 20 test episodes an epoch's success
+(``python -m benchmarks.trainer.curves``) all read a curve the same way. With 20 test episodes an epoch's success
 moves in steps of 0.05 and a single epoch proves little, hence the smoothing and the "holds" part.
 """
 
