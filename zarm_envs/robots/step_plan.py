@@ -6,6 +6,7 @@ target); `ZArmS622.execute` streams it as the `ServoSetpoints` of a servo profil
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 from typing import NamedTuple
 
@@ -58,12 +59,21 @@ def linear_ramp(joint_start: np.ndarray, joint_target: np.ndarray, n_substeps: i
     Each set-point carries the ramp's velocity as feed-forward, except the last, which holds the target
     at zero velocity so the arm settles on it. `timestep` is the physics timestep [s].
     """
-    periods = max(1, n_substeps // SERVO_PERIOD_SUBSTEPS)
+    fractions, substeps = _ramp_schedule(n_substeps)
     joint_step = joint_target - joint_start
-    positions = joint_start + (np.arange(1, periods + 1) / periods)[:, None] * joint_step
+    positions = joint_start + fractions * joint_step
     positions[-1] = joint_target
     velocities = np.empty_like(positions)
     np.divide(joint_step, n_substeps * timestep, out=velocities[:-1])
     velocities[-1] = 0.0
-    substeps = [SERVO_PERIOD_SUBSTEPS] * (periods - 1) + [n_substeps - SERVO_PERIOD_SUBSTEPS * (periods - 1)]
-    return ServoSetpoints(positions, velocities, substeps)
+    return ServoSetpoints(positions, velocities, list(substeps))
+
+
+@functools.lru_cache(maxsize=16)
+def _ramp_schedule(n_substeps: int) -> tuple[np.ndarray, tuple[int, ...]]:
+    """The ramp's fractions of the way, (periods, 1), and the substeps each set-point is held (per step length)."""
+    periods = max(1, n_substeps // SERVO_PERIOD_SUBSTEPS)
+    fractions = (np.arange(1, periods + 1) / periods)[:, None]
+    fractions.flags.writeable = False
+    substeps = (SERVO_PERIOD_SUBSTEPS,) * (periods - 1) + (n_substeps - SERVO_PERIOD_SUBSTEPS * (periods - 1),)
+    return fractions, substeps
